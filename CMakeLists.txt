@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(zipfab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(ZIPFAB_WERROR "Treat warnings as errors" OFF)
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+if(ZIPFAB_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
+pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Boost REQUIRED)
+find_package(GTest REQUIRED)
+
+# Headers are included from the repository root: #include "geometry/mesh.hpp".
+include_directories(${CMAKE_SOURCE_DIR})
+
+add_subdirectory(profiles)
+add_subdirectory(geometry)
+add_subdirectory(printer)
+add_subdirectory(tools)
+add_subdirectory(bench)
+
+enable_testing()
+add_subdirectory(tests)

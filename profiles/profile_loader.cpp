@@ -1,0 +1,140 @@
+#include "profiles/profile_loader.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cstdlib>
+
+#include "profiles/settings_table.hpp"
+
+namespace zipfab::profiles {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Edit distance, to suggest the key that was meant.
+std::size_t distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggestion(std::string_view key) {
+  std::string_view best;
+  std::size_t best_distance = 4;
+  for (const auto& def : settings_table()) {
+    auto d = distance(key, def.name);
+    if (d < best_distance) best_distance = d, best = def.name;
+  }
+  return best.empty() ? "" : fmt::format(" (did you mean `{}`?)", best);
+}
+
+std::string kind_folder(std::string_view kind) {
+  return kind == "mesh" ? "meshes" : std::string(kind) + "s";
+}
+
+}  // namespace
+
+ProfileLoader::ProfileLoader() {
+  if (const char* env = std::getenv("ZIPFAB_PROFILE_DIR"); env != nullptr && *env != 0) {
+    profile_dir_ = env;
+  } else if (fs::exists(fs::path(ZIPFAB_SOURCE_PROFILE_DIR) / "printers")) {
+    profile_dir_ = ZIPFAB_SOURCE_PROFILE_DIR;
+  } else {
+    profile_dir_ = ZIPFAB_INSTALLED_PROFILE_DIR;
+  }
+}
+
+void ProfileLoader::apply_file(Settings& settings, const fs::path& file, SettingGroup group) {
+  const std::string name = file.string();
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(name);
+  } catch (const YAML::BadFile&) {
+    throw SettingsError(fmt::format("{}: cannot read the file", name));
+  } catch (const YAML::Exception& error) {
+    throw SettingsError(
+        fmt::format("{}:{}: not valid YAML: {}", name, error.mark.line + 1, error.msg));
+  }
+  if (root.IsNull()) return;  // an empty profile changes nothing
+  if (!root.IsMap())
+    throw SettingsError(fmt::format("{}:{}: a profile must be a mapping of `key: value`", name,
+                                    root.Mark().line + 1));
+  for (const auto& item : root) {
+    const std::string where = fmt::format("{}:{}", name, item.first.Mark().line + 1);
+    const auto key = item.first.as<std::string>();
+    const SettingDef* def = find_setting(key);
+    if (def == nullptr)
+      throw SettingsError(fmt::format("{}: unknown key `{}`{}", where, key, suggestion(key)));
+    if (def->group != group && def->group != SettingGroup::slicing)
+      throw SettingsError(
+          fmt::format("{}: `{}` is a {} setting; it does not belong in a {} profile", where, key,
+                      to_string(def->group), to_string(group)));
+    settings.set_from_node(key, item.second, where);
+  }
+}
+
+void ProfileLoader::apply_overrides(Settings& settings, const std::vector<std::string>& overrides) {
+  for (const auto& item : overrides) {
+    auto equals = item.find('=');
+    if (equals == std::string::npos || equals == 0)
+      throw SettingsError(fmt::format("--set {}: expected key=value", item));
+    auto key = item.substr(0, equals);
+    if (find_setting(key) == nullptr)
+      throw SettingsError(fmt::format("--set {}: unknown key `{}`{}", item, key, suggestion(key)));
+    settings.set_from_text(key, item.substr(equals + 1), "--set " + key);
+  }
+}
+
+fs::path ProfileLoader::resolve(std::string_view kind, const std::string& name_or_file) const {
+  const bool looks_like_path = name_or_file.find('/') != std::string::npos ||
+                               name_or_file.ends_with(".yaml") || name_or_file.ends_with(".yml");
+  if (looks_like_path || fs::is_regular_file(name_or_file)) {
+    if (!fs::is_regular_file(name_or_file))
+      throw SettingsError(fmt::format("{} profile file `{}` not found", kind, name_or_file));
+    return name_or_file;
+  }
+  auto path = profile_dir_ / kind_folder(kind) / (name_or_file + ".yaml");
+  if (!fs::is_regular_file(path)) {
+    std::string names;
+    for (const auto& name : available(kind)) names += (names.empty() ? "" : ", ") + name;
+    throw SettingsError(fmt::format("unknown {} profile `{}` (available: {})", kind, name_or_file,
+                                    names.empty() ? "none in " + profile_dir_.string() : names));
+  }
+  return path;
+}
+
+std::vector<std::string> ProfileLoader::available(std::string_view kind) const {
+  std::vector<std::string> names;
+  std::error_code error;
+  for (const auto& item : fs::directory_iterator(profile_dir_ / kind_folder(kind), error))
+    if (item.path().extension() == ".yaml") names.push_back(item.path().stem().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Settings ProfileLoader::load(const ProfileChoice& choice) const {
+  Settings settings = Settings::defaults();
+  apply_file(settings, resolve("printer", choice.printer), SettingGroup::printer);
+  apply_file(settings, resolve("material", choice.material), SettingGroup::material);
+  if (!choice.mesh.empty()) {
+    auto mesh_file = resolve("mesh", choice.mesh);
+    settings.set("mesh_embed", true, mesh_file.string());
+    apply_file(settings, mesh_file, SettingGroup::mesh);
+  }
+  apply_overrides(settings, choice.overrides);
+  return settings;
+}
+
+}  // namespace zipfab::profiles

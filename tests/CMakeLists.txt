@@ -1,0 +1,31 @@
+include(GoogleTest)
+
+# One test program per library; each folder's *.cpp files are its tests.
+function(zipfab_test_program name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    ZIPFAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    ZIPFAB_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    ZIPFAB_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+zipfab_test_program(zipfab_profiles_tests profiles zipfab_profiles)
+zipfab_test_program(zipfab_geometry_tests geometry zipfab_geometry)
+zipfab_test_program(zipfab_printer_tests printer zipfab_printer)
+if(TARGET zipfab_printer_sim)
+  zipfab_test_program(zipfab_link_tests link zipfab_printer_sim)
+endif()
+# End-to-end tests run the built executables (zipfab, zipfab-sim) as a user would.
+zipfab_test_program(zipfab_integration_tests integration zipfab_printer nlohmann_json::nlohmann_json)
+if(TARGET zipfab_integration_tests)
+  add_dependencies(zipfab_integration_tests zipfab)
+  if(TARGET zipfab-sim)
+    add_dependencies(zipfab_integration_tests zipfab-sim)
+  endif()
+endif()

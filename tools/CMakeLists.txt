@@ -1,0 +1,16 @@
+# The operator CLI: one file per subcommand under tools/zipfab/.
+file(GLOB ZIPFAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab/*.cpp)
+add_executable(zipfab ${ZIPFAB_CLI_SOURCES})
+target_link_libraries(zipfab PRIVATE zipfab_printer zipfab_geometry zipfab_profiles CLI11::CLI11
+                                     nlohmann_json::nlohmann_json)
+if(TARGET zipfab_printer_sim)
+  target_link_libraries(zipfab PRIVATE zipfab_printer_sim)
+endif()
+install(TARGETS zipfab RUNTIME DESTINATION bin)
+
+# The simulated printer executable, when its library exists.
+if(TARGET zipfab_printer_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab_sim_main.cpp)
+  add_executable(zipfab-sim zipfab_sim_main.cpp)
+  target_link_libraries(zipfab-sim PRIVATE zipfab_printer_sim CLI11::CLI11)
+  install(TARGETS zipfab-sim RUNTIME DESTINATION bin)
+endif()
