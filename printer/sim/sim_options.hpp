@@ -1,0 +1,52 @@
+// SimOptions: configuration of the simulated printer (one field per zipfab-sim flag).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace zipfab::printer::sim {
+
+struct SimOptions {
+  // ---- the firmware -------------------------------------------------------------------------
+  std::size_t rx_buffer_bytes = 128;  // --rx-buffer: serial RX ring (Marlin RX_BUFFER_SIZE)
+  int bufsize = 4;                    // --bufsize: command queue slots (Marlin BUFSIZE)
+  int planner_blocks = 16;            // --planner-blocks: motion planner (BLOCK_BUFFER_SIZE)
+  std::size_t max_cmd_size = 96;      // --max-cmd-size: line buffer (MAX_CMD_SIZE); excess dropped
+  bool advanced_ok = false;           // --advanced-ok: "ok N<n> P<planner free> B<queue free>"
+  bool emergency_parser = true;       // --no-emergency-parser: M108/M112/M410/M876 act on arrival
+  bool host_action_commands = true;   // Cap:HOST_ACTION_COMMANDS, //action: lines
+  bool prompt_support = true;         // Cap:PROMPT_SUPPORT, //action:prompt_* lines
+  bool autoreport_temp = true;        // Cap:AUTOREPORT_TEMP (M155)
+  bool banner = true;                 // print "start" and the boot banner on open and on reset
+  std::string firmware_version = "2.1.2";
+
+  // ---- time ---------------------------------------------------------------------------------
+  double time_scale = 0.0;  // --time-scale: real s per simulated s of motion/dwell; 0 = instant
+  double heat_time_scale = 0.0;  // --heat-time-scale: same for heating; 0 = heaters jump to target
+  long baud = 115200;            // --baud: 10 bits per byte, both directions; 0 = no byte delay
+  double keepalive_s = 2.0;      // busy: keepalive interval (Marlin DEFAULT_KEEPALIVE_INTERVAL)
+  double hotend_tau_s = 12.0;    // first-order heating time constant of the hotend (simulated s)
+  double bed_tau_s = 25.0;       // ... of the bed
+  double ambient_c = 25.0;
+  double temp_window_c = 1.0;    // M109/M190 are done within this of the target (TEMP_WINDOW)
+  double max_feed_mm_s = 200.0;  // moves faster than this take this feed (also G28 and G0 w/o F)
+
+  // ---- fault injection (deterministic for a given seed) -------------------------------------
+  std::uint64_t seed = 1;                          // --seed
+  double corrupt_rate = 0.0;                       // --corrupt-rate: flip a byte of a received line
+  double drop_ok_rate = 0.0;                       // --drop-ok-rate: execute but send no "ok"
+  std::optional<std::int64_t> reset_at_line;       // --reset-at-line N: "start", state forgotten
+  std::optional<std::int64_t> disconnect_at_line;  // --disconnect-at-line N: close the pty
+  std::optional<std::int64_t> stall_at_line;       // --stall-at-line N ...
+  double stall_s = 5.0;                            // ... --stall-s S: answer nothing for S real s
+  std::optional<double> thermal_runaway_at_s;      // --thermal-runaway-at-s T: real s after start
+
+  // ---- outputs ------------------------------------------------------------------------------
+  std::string link_path;         // --link PATH: symlink to the pty's slave end ("" = none)
+  std::string trace_path;        // --trace FILE: JSON lines, see docs/protocol-sim.md ("" = none)
+  bool record_in_memory = true;  // keep the trace for SimPrinter::executed() (off in zipfab-sim)
+};
+
+}  // namespace zipfab::printer::sim

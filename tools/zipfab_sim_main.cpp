@@ -1,0 +1,104 @@
+// zipfab-sim: the simulated Marlin printer on a pseudo terminal (see docs/protocol-sim.md).
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+
+#include "printer/sim/sim_printer.hpp"
+
+namespace {
+
+zipfab::printer::sim::SimPrinter* g_sim = nullptr;
+
+extern "C" void on_signal(int) {
+  if (g_sim) g_sim->stop();  // only sets a flag and writes to a pipe
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using zipfab::printer::sim::SimOptions;
+  SimOptions o;
+  o.record_in_memory = false;
+  CLI::App app{"zipfab-sim: a Marlin-like printer on a pseudo terminal, with fault injection"};
+  bool no_ep = false, no_banner = false, no_prompts = false, no_actions = false;
+  std::int64_t reset_at = -1, disconnect_at = -1, stall_at = -1;
+  double runaway_at = -1;
+  app.add_option("--link", o.link_path, "Make a symlink PATH to the pty's slave end");
+  app.add_option("--trace", o.trace_path, "Write every executed command as JSON lines to FILE");
+  app.add_option("--rx-buffer", o.rx_buffer_bytes, "Serial receive buffer bytes (RX_BUFFER_SIZE)")
+      ->check(CLI::Range(2, 1 << 20))
+      ->capture_default_str();
+  app.add_option("--bufsize", o.bufsize, "Command queue slots (BUFSIZE)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  app.add_option("--planner-blocks", o.planner_blocks, "Planner blocks (BLOCK_BUFFER_SIZE)")
+      ->check(CLI::Range(2, 256))
+      ->capture_default_str();
+  app.add_option("--max-cmd-size", o.max_cmd_size, "Line buffer size (MAX_CMD_SIZE)")
+      ->check(CLI::Range(8, 4096))
+      ->capture_default_str();
+  app.add_flag("--advanced-ok", o.advanced_ok, "Answer ok N<n> P<planner> B<buffer>");
+  app.add_flag("--no-emergency-parser", no_ep,
+               "Disable the emergency parser (M108/M112/M410/M876)");
+  app.add_flag("--no-prompts", no_prompts, "Disable //action:prompt_* (Cap:PROMPT_SUPPORT:0)");
+  app.add_flag("--no-host-actions", no_actions, "Disable //action: lines");
+  app.add_flag("--no-banner", no_banner, "Do not print start and the banner");
+  app.add_option("--time-scale", o.time_scale, "Real s per simulated s of motion (0 = instant)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--heat-time-scale", o.heat_time_scale,
+                 "Real s per simulated s of heating (0 = instant)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--baud", o.baud, "Byte rate, 10 bits per byte (0 = no delay)")
+      ->check(CLI::Range(0L, 100000000L))
+      ->capture_default_str();
+  app.add_option("--keepalive-s", o.keepalive_s, "busy: keepalive interval")->capture_default_str();
+  app.add_option("--hotend-tau-s", o.hotend_tau_s, "Hotend heating time constant")
+      ->capture_default_str();
+  app.add_option("--bed-tau-s", o.bed_tau_s, "Bed heating time constant")->capture_default_str();
+  app.add_option("--seed", o.seed, "Fault injection seed")->capture_default_str();
+  app.add_option("--corrupt-rate", o.corrupt_rate, "Fraction of received lines corrupted")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--drop-ok-rate", o.drop_ok_rate, "Fraction of oks not sent")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--reset-at-line", reset_at, "Reset (print start, forget state) at line N");
+  app.add_option("--disconnect-at-line", disconnect_at, "Close the pty at line N");
+  app.add_option("--stall-at-line", stall_at, "Stop answering at line N ...");
+  app.add_option("--stall-s", o.stall_s, "... for S seconds")->capture_default_str();
+  app.add_option("--thermal-runaway-at-s", runaway_at,
+                 "Thermal runaway T seconds after start (then halted)");
+  CLI11_PARSE(app, argc, argv);
+  o.emergency_parser = !no_ep;
+  o.banner = !no_banner;
+  o.prompt_support = !no_prompts;
+  o.host_action_commands = !no_actions;
+  if (reset_at >= 0) o.reset_at_line = reset_at;
+  if (disconnect_at >= 0) o.disconnect_at_line = disconnect_at;
+  if (stall_at >= 0) o.stall_at_line = stall_at;
+  if (runaway_at >= 0) o.thermal_runaway_at_s = runaway_at;
+
+  try {
+    zipfab::printer::sim::SimPrinter sim(o);
+    g_sim = &sim;
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::printf("%s\n", sim.slave_path().c_str());  // scripts read the pty path from here
+    std::fflush(stdout);
+    sim.run();
+    g_sim = nullptr;
+    const auto s = sim.stats();
+    std::fprintf(stderr,
+                 "zipfab-sim: %lld lines executed, %lld overflows (%lld bytes), %lld checksum "
+                 "errors, %lld resends requested\n",
+                 static_cast<long long>(s.lines_executed), static_cast<long long>(s.rx_overflows),
+                 static_cast<long long>(s.rx_overflow_bytes),
+                 static_cast<long long>(s.checksum_errors),
+                 static_cast<long long>(s.resends_requested));
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "zipfab-sim: %s\n", e.what());
+    return 1;
+  }
+}
