@@ -1,5 +1,6 @@
 file(GLOB ZIPFAB_PRINTER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(zipfab_printer STATIC ${ZIPFAB_PRINTER_SOURCES})
+target_compile_definitions(zipfab_printer PUBLIC ZIPFAB_VERSION="${PROJECT_VERSION}")
 target_link_libraries(zipfab_printer PUBLIC zipfab_geometry zipfab_profiles nlohmann_json::nlohmann_json
                                      PkgConfig::SERIALPORT Boost::boost util)
 

@@ -1,0 +1,128 @@
+#include "printer/firmware_pause.hpp"
+
+#include <algorithm>
+
+#include "printer/gcode_format.hpp"
+#include "profiles/input_error.hpp"
+#include "profiles/settings.hpp"
+
+namespace zipfab::printer {
+
+FirmwarePauseOptions FirmwarePauseOptions::from_settings(const profiles::Settings& settings) {
+  FirmwarePauseOptions options;
+  const auto& flavour = settings.get_string("gcode_flavour");
+  const auto& mode = settings.get_string("pause_mode");
+  auto parsed_flavour = gcode_flavour_from_string(flavour);
+  auto parsed_mode = pause_mode_from_string(mode);
+  if (!parsed_flavour) throw InputError("gcode_flavour: unknown flavour `" + flavour + "`");
+  if (!parsed_mode) throw InputError("pause_mode: unknown pause mode `" + mode + "`");
+  options.flavour = *parsed_flavour;
+  options.mode = *parsed_mode;
+  options.retract_length = settings.get_real("pause_retract_length");
+  options.retract_speed_mm_s = settings.get_real("retract_speed_mm_s");
+  options.lift = settings.get_real("pause_lift");
+  options.max_height = settings.get_real("max_height");
+  options.park_x = settings.get_real("park_x");
+  options.park_y = settings.get_real("park_y");
+  options.standby_temperature_c = settings.get_real("standby_temperature_c");
+  options.hotend_temperature_c = settings.get_real("hotend_temperature_c");
+  options.travel_speed_mm_s = settings.get_real("travel_speed_mm_s");
+  options.z_speed_mm_s = settings.get_real("max_z_speed_mm_s");
+  return options;
+}
+
+namespace {
+
+// Splits text made of '\n'-terminated lines into `lines`.
+void take_lines(std::string& text, std::vector<std::string>& lines) {
+  std::size_t start = 0;
+  while (start < text.size()) {
+    auto end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    lines.emplace_back(text, start, end - start);
+    start = end + 1;
+  }
+  text.clear();
+}
+
+std::string g1_e(double e, double speed_mm_s) {
+  std::string line = "G1 E";
+  append_e(line, e);
+  line += " F";
+  append_feed(line, speed_mm_s);
+  return line;
+}
+
+std::string g1_z(double z, double speed_mm_s) {
+  std::string line = "G1 Z";
+  append_xyz(line, z);
+  line += " F";
+  append_feed(line, speed_mm_s);
+  return line;
+}
+
+std::string g0_xy(double x, double y, double speed_mm_s) {
+  std::string line = "G0 X";
+  append_xyz(line, x);
+  line += " Y";
+  append_xyz(line, y);
+  line += " F";
+  append_feed(line, speed_mm_s);
+  return line;
+}
+
+}  // namespace
+
+PauseSequence firmware_pause_sequence(const FirmwarePauseOptions& options,
+                                      const PauseState& state) {
+  const GcodeDialect dialect(options.flavour);
+  PauseSequence sequence;
+  const double lifted_z = std::max(state.z, std::min(state.z + options.lift, options.max_height));
+  const bool retract = options.retract_length > 0;
+
+  auto& park = sequence.park;
+  park.push_back("M400");  // the planner drains: the recorded position is where the nozzle is
+  park.push_back("M83");   // retract and unretract are relative whatever the print's E mode
+  if (retract) park.push_back(g1_e(-options.retract_length, options.retract_speed_mm_s));
+  if (lifted_z != state.z) park.push_back(g1_z(lifted_z, options.z_speed_mm_s));
+  park.push_back(g0_xy(options.park_x, options.park_y, options.travel_speed_mm_s));
+  std::string text;
+  dialect.set_hotend(text, options.standby_temperature_c);  // the bed keeps its temperature
+  dialect.keep_steppers_on(text);
+  dialect.message(text, options.message);
+  take_lines(text, park);
+
+  dialect.pause_command(text, options.mode, options.message);
+  take_lines(text, sequence.pause);
+
+  auto& resume = sequence.resume;
+  dialect.wait_hotend(text, options.hotend_temperature_c);
+  take_lines(text, resume);
+  resume.push_back(g0_xy(state.x, state.y, options.travel_speed_mm_s));
+  if (lifted_z != state.z) resume.push_back(g1_z(state.z, options.z_speed_mm_s));
+  if (retract) resume.push_back(g1_e(options.retract_length, options.retract_speed_mm_s));
+  if (!state.relative_e) {
+    std::string g92 = "G92 E";
+    append_e(g92, state.e);
+    resume.push_back(std::move(g92));
+    resume.push_back("M82");
+  }
+  if (state.feed_mm_s > 0) {
+    std::string feed = "G1 F";
+    append_feed(feed, state.feed_mm_s);
+    resume.push_back(std::move(feed));
+  }
+  return sequence;
+}
+
+std::string PauseSequence::text() const {
+  std::string out;
+  for (const auto* part : {&park, &pause, &resume})
+    for (const auto& line : *part) {
+      out += line;
+      out += '\n';
+    }
+  return out;
+}
+
+}  // namespace zipfab::printer

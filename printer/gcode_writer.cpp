@@ -1,0 +1,493 @@
+#include "printer/gcode_writer.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <numbers>
+#include <ostream>
+#include <stdexcept>
+
+#include "printer/gcode_format.hpp"
+#include "printer/gcode_time_estimate.hpp"
+#include "printer/print_version.hpp"
+#include "profiles/input_error.hpp"
+#include "profiles/settings.hpp"
+
+namespace zipfab::printer {
+
+namespace {
+
+using profiles::Feature;
+
+// The first word of every command line of a G-code text, upper-cased ("M109", "PRINT_START").
+std::vector<std::string> command_words(std::string_view text) {
+  std::vector<std::string> words;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    auto end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(start, end - start);
+    line = line.substr(0, line.find(';'));
+    std::size_t i = 0;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
+    std::string word;
+    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i])))
+      word += static_cast<char>(std::toupper(static_cast<unsigned char>(line[i++])));
+    if (!word.empty()) words.push_back(std::move(word));
+    start = end + 1;
+  }
+  return words;
+}
+
+void append_block(std::string& out, std::string_view text) {
+  if (text.empty()) return;
+  out += text;
+  if (text.back() != '\n') out += '\n';
+}
+
+}  // namespace
+
+GcodeWriter::GcodeWriter(const profiles::Settings& settings) {
+  const auto& flavour = settings.get_string("gcode_flavour");
+  auto parsed = gcode_flavour_from_string(flavour);
+  if (!parsed) throw InputError("gcode_flavour: unknown flavour `" + flavour + "`");
+  flavour_ = *parsed;
+  relative_e_ = settings.get_bool("relative_e");
+  start_gcode_ = settings.expand_template(settings.get_string("start_gcode"), "start_gcode");
+  end_gcode_ = settings.expand_template(settings.get_string("end_gcode"), "end_gcode");
+  const GcodeDialect dialect(flavour_);
+  for (const auto& word : command_words(start_gcode_)) {
+    start_waits_hotend_ = start_waits_hotend_ || dialect.waits_for_hotend(word);
+    start_waits_bed_ = start_waits_bed_ || dialect.waits_for_bed(word);
+    start_sets_hotend_ = start_sets_hotend_ || dialect.sets_hotend(word);
+    start_sets_bed_ = start_sets_bed_ || dialect.sets_bed(word);
+  }
+  printer_name_ = settings.get_string("printer_name");
+  material_name_ = settings.get_string("material_name");
+  mesh_name_ = settings.get_string("mesh_name");
+  layer_height_ = settings.get_real("layer_height");
+  first_layer_height_ = settings.get_real("first_layer_height");
+  line_width_ = settings.get_real("line_width");
+  nozzle_diameter_ = settings.get_real("nozzle_diameter");
+  filament_diameter_ = settings.get_real("filament_diameter");
+  filament_area_mm2_ = std::numbers::pi * filament_diameter_ * filament_diameter_ / 4.0;
+  filament_density_g_cm3_ = settings.get_real("filament_density_g_cm3");
+  extrusion_multiplier_ = settings.get_real("extrusion_multiplier");
+  first_hotend_c_ = settings.get_real("first_layer_hotend_temperature_c");
+  hotend_c_ = settings.get_real("hotend_temperature_c");
+  first_bed_c_ = settings.get_real("first_layer_bed_temperature_c");
+  bed_c_ = settings.get_real("bed_temperature_c");
+  fan_percent_ = settings.get_real("fan_speed_percent");
+  fan_start_layer_ = static_cast<int>(settings.get_int("fan_start_layer"));
+  retract_length_ = settings.get_real("retract_length");
+  retract_speed_mm_s_ = settings.get_real("retract_speed_mm_s");
+  retract_min_travel_ = settings.get_real("retract_min_travel");
+  travel_lift_ = settings.get_real("travel_lift");
+  feature_speed_mm_s_[static_cast<int>(Feature::outer_wall)] =
+      settings.get_real("outer_wall_speed_mm_s");
+  feature_speed_mm_s_[static_cast<int>(Feature::inner_wall)] =
+      settings.get_real("inner_wall_speed_mm_s");
+  feature_speed_mm_s_[static_cast<int>(Feature::skin)] = settings.get_real("skin_speed_mm_s");
+  feature_speed_mm_s_[static_cast<int>(Feature::infill)] = settings.get_real("infill_speed_mm_s");
+  first_layer_speed_mm_s_ = settings.get_real("first_layer_speed_mm_s");
+  travel_speed_mm_s_ = settings.get_real("travel_speed_mm_s");
+  z_speed_mm_s_ = settings.get_real("max_z_speed_mm_s");
+  acceleration_mm_s2_ = settings.get_real("max_acceleration_mm_s2");
+  pause_ = FirmwarePauseOptions::from_settings(settings);
+}
+
+double GcodeWriter::e_per_mm(double width, double layer_height, double flow) const {
+  return flow * extrusion_multiplier_ * width * layer_height / filament_area_mm2_;
+}
+
+// The state of one write: position as written (integer steps of the format), E, feeds.
+class GcodeWriteSession {
+ public:
+  GcodeWriteSession(const GcodeWriter& writer, std::ostream& out)
+      : w_(writer), out_(out), dialect_(writer.flavour_), estimate_(writer.acceleration_mm_s2_) {
+    buffer_.reserve(flush_bytes + 4096);
+    retract_steps_ = to_scaled(w_.retract_length_, GcodeFormat::e_decimals);
+    retract_feed_ = feed_of(w_.retract_speed_mm_s_);
+    travel_feed_ = feed_of(w_.travel_speed_mm_s_);
+    z_feed_ = feed_of(w_.z_speed_mm_s_);
+    lift_steps_ = to_scaled(w_.travel_lift_, GcodeFormat::xyz_decimals);
+  }
+
+  GcodeSummary run(const geometry::LayerStack& stack) {
+    validate(stack);
+    header(stack);
+    preamble(stack);
+    bool region_known = false;
+    profiles::Region region = profiles::Region::plain;
+    for (const auto& layer : stack.layers) {
+      if (!region_known || layer.region != region) {
+        region_known = true;
+        region = layer.region;
+        layer_begin(layer, true);
+      } else {
+        layer_begin(layer, false);
+      }
+      write_layer(layer);
+      if (stack.mesh_pause && stack.mesh_pause->after_layer == layer.index)
+        pause(*stack.mesh_pause);
+    }
+    finish();
+    return summary_;
+  }
+
+ private:
+  static constexpr std::size_t flush_bytes = 1 << 20;
+
+  static std::int64_t feed_of(double speed_mm_s) { return to_scaled(speed_mm_s * 60.0, 0); }
+
+  void validate(const geometry::LayerStack& stack) const {
+    if (!stack.mesh_pause) return;
+    for (const auto& layer : stack.layers)
+      if (layer.index == stack.mesh_pause->after_layer) return;
+    throw std::invalid_argument("mesh pause after layer " +
+                                std::to_string(stack.mesh_pause->after_layer) +
+                                ", which the layer stack does not have");
+  }
+
+  // --- output ---
+  void flush_if_full() {
+    if (buffer_.size() >= flush_bytes) flush();
+  }
+  void flush() {
+    count_lines();
+    out_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
+    summary_.bytes += buffer_.size();
+    buffer_.clear();
+    counted_ = 0;
+  }
+  // 1-based number of the next line to be written.
+  std::size_t next_line() {
+    count_lines();
+    return lines_ + 1;
+  }
+  void count_lines() {
+    lines_ += static_cast<std::size_t>(
+        std::count(buffer_.begin() + static_cast<std::ptrdiff_t>(counted_), buffer_.end(), '\n'));
+    counted_ = buffer_.size();
+  }
+
+  void feed_word(std::int64_t feed, bool g0) {
+    std::int64_t& kind = g0 ? last_g0_feed_ : last_g1_feed_;
+    if (feed != last_feed_ || feed != kind) {
+      buffer_ += " F";
+      append_integer(buffer_, feed);
+    }
+    last_feed_ = kind = feed;
+  }
+  void forget_feed() { last_feed_ = last_g0_feed_ = last_g1_feed_ = -1; }
+
+  // --- header and start ---
+  void header(const geometry::LayerStack& stack) {
+    std::string& b = buffer_;
+    b += "; generated by ";
+    b += generator_name;
+    b += ' ';
+    b += generator_version;
+    b += "\n; flavour: ";
+    b += to_string(w_.flavour_);
+    b += w_.relative_e_ ? ", E relative (M83)\n" : ", E absolute (M82, G92 E0 at every layer)\n";
+    b += "; printer: " + w_.printer_name_ + ", material: " + w_.material_name_ +
+         ", mesh: " + w_.mesh_name_ + "\n";
+    b += "; layers: ";
+    append_integer(b, static_cast<std::int64_t>(stack.layers.size()));
+    b += ", layer_height: ";
+    append_xyz(b, w_.layer_height_);
+    b += ", first_layer_height: ";
+    append_xyz(b, w_.first_layer_height_);
+    b += ", line_width: ";
+    append_xyz(b, w_.line_width_);
+    b += "\n; nozzle_diameter: ";
+    append_xyz(b, w_.nozzle_diameter_);
+    b += ", filament_diameter: ";
+    append_xyz(b, w_.filament_diameter_);
+    b += ", extrusion_multiplier: ";
+    append_xyz(b, w_.extrusion_multiplier_);
+    b += "\n; hotend: ";
+    append_temperature(b, w_.hotend_c_);
+    b += " C (first layer ";
+    append_temperature(b, w_.first_hotend_c_);
+    b += "), bed: ";
+    append_temperature(b, w_.bed_c_);
+    b += " C (first layer ";
+    append_temperature(b, w_.first_bed_c_);
+    b += ")\n";
+    if (stack.mesh_pause) {
+      b += "; mesh pause: after layer ";
+      append_integer(b, stack.mesh_pause->after_layer);
+      b += " at z=";
+      append_xyz(b, stack.mesh_pause->z);
+      b += ", mode ";
+      b += to_string(w_.pause_.mode);
+      b += ", bonding flow ";
+      append_number(b, stack.bonding_flow, 3);
+      b += '\n';
+    }
+  }
+
+  void preamble(const geometry::LayerStack& stack) {
+    // Heating starts before the start G-code (homing, levelling) unless it heats by itself.
+    if (!w_.start_sets_bed_) dialect_.set_bed(buffer_, w_.first_bed_c_);
+    if (!w_.start_sets_hotend_) dialect_.set_hotend(buffer_, w_.first_hotend_c_);
+    append_block(buffer_, w_.start_gcode_);
+    if (!w_.start_waits_bed_) dialect_.wait_bed(buffer_, w_.first_bed_c_);
+    if (!w_.start_waits_hotend_) dialect_.wait_hotend(buffer_, w_.first_hotend_c_);
+    buffer_ += "G90\n";
+    buffer_ += w_.relative_e_ ? "M83\n" : "M82\n";
+    buffer_ += "G92 E0\n";
+    buffer_ += "M107\n";
+    dialect_.total_layers(buffer_, static_cast<int>(stack.layers.size()));
+    e_ = 0;
+  }
+
+  // --- layers ---
+  void layer_begin(const geometry::LayerToolpaths& layer, bool region_changed) {
+    summary_.layer_lines.push_back(next_line());
+    buffer_ += ";LAYER:";
+    append_integer(buffer_, layer.index);
+    buffer_ += "\n;Z:";
+    append_xyz(buffer_, layer.z);
+    buffer_ += '\n';
+    if (region_changed) {
+      buffer_ += ";REGION:";
+      buffer_ += profiles::to_string(layer.region);
+      buffer_ += '\n';
+    }
+    dialect_.layer_start(buffer_, layer.index);
+    if (layer.index == 1) {
+      if (w_.hotend_c_ != w_.first_hotend_c_) dialect_.set_hotend(buffer_, w_.hotend_c_);
+      if (w_.bed_c_ != w_.first_bed_c_) dialect_.set_bed(buffer_, w_.bed_c_);
+    }
+    if (layer.index == w_.fan_start_layer_) {
+      const auto fan = to_scaled(w_.fan_percent_ * 255.0 / 100.0, 0);
+      if (fan > 0) {
+        buffer_ += "M106 S";
+        append_integer(buffer_, fan);
+        buffer_ += '\n';
+      } else {
+        buffer_ += "M107\n";
+      }
+    }
+    ++summary_.layer_count;
+    feature_known_ = false;
+  }
+
+  void write_layer(const geometry::LayerToolpaths& layer) {
+    const bool has_paths = std::any_of(layer.paths.begin(), layer.paths.end(),
+                                       [](const auto& path) { return path.points.size() >= 2; });
+    if (!has_paths) return;
+    if (!w_.relative_e_ && e_ != 0) {
+      buffer_ += "G92 E0\n";
+      e_ = 0;
+    }
+    layer_z_ = to_scaled(layer.z, GcodeFormat::xyz_decimals);
+    move_z(layer_z_);
+    const bool first = layer.index == 0;
+    for (const auto& path : layer.paths) {
+      if (path.points.size() < 2) continue;
+      const int feature = static_cast<int>(path.feature);
+      if (!feature_known_ || feature != feature_) {
+        feature_known_ = true;
+        feature_ = feature;
+        buffer_ += ";TYPE:";
+        buffer_ += profiles::to_string(path.feature);
+        buffer_ += '\n';
+      }
+      const double speed = first ? w_.first_layer_speed_mm_s_ : w_.feature_speed_mm_s_[feature];
+      const std::int64_t feed = feed_of(speed);
+      const double e_per_mm = w_.e_per_mm(path.width, layer.height, path.flow);
+      travel_to(path.points.front());
+      for (std::size_t i = 1; i < path.points.size(); ++i)
+        extrude_to(path.points[i], e_per_mm, feed);
+      if (path.closed && path.points.size() >= 3) extrude_to(path.points.front(), e_per_mm, feed);
+      flush_if_full();
+    }
+  }
+
+  // --- moves ---
+  void move_z(std::int64_t z) {
+    if (z_known_ && z == z_) return;
+    buffer_ += "G1 Z";
+    append_fixed(buffer_, z, GcodeFormat::xyz_decimals);
+    feed_word(z_feed_, false);
+    buffer_ += '\n';
+    estimate_.add_move(
+        0, 0, z_known_ ? static_cast<double>(z - z_) / 1000.0 : static_cast<double>(z) / 1000.0, 0,
+        static_cast<double>(z_feed_) / 60.0);
+    z_ = z;
+    z_known_ = true;
+  }
+
+  void move_e(std::int64_t de, std::int64_t feed) {
+    e_ += de;
+    buffer_ += "G1 E";
+    append_fixed(buffer_, w_.relative_e_ ? de : e_, GcodeFormat::e_decimals);
+    feed_word(feed, false);
+    buffer_ += '\n';
+    estimate_.add_move(0, 0, 0, static_cast<double>(de) / 1e5, static_cast<double>(feed) / 60.0);
+  }
+
+  void travel_to(const geometry::Point2& point) {
+    const auto x = to_scaled(point.x, GcodeFormat::xyz_decimals);
+    const auto y = to_scaled(point.y, GcodeFormat::xyz_decimals);
+    if (xy_known_ && x == x_ && y == y_) return;
+    const double dx = static_cast<double>(x - x_) / 1000.0;
+    const double dy = static_cast<double>(y - y_) / 1000.0;
+    const double distance = std::hypot(dx, dy);
+    bool lifted = false;
+    if (xy_known_ && retract_steps_ > 0 && distance > w_.retract_min_travel_) {
+      if (!retracted_) {
+        move_e(-retract_steps_, retract_feed_);
+        retracted_ = true;
+      }
+      if (lift_steps_ > 0) {
+        move_z(layer_z_ + lift_steps_);
+        lifted = true;
+      }
+    }
+    buffer_ += "G0 X";
+    append_fixed(buffer_, x, GcodeFormat::xyz_decimals);
+    buffer_ += " Y";
+    append_fixed(buffer_, y, GcodeFormat::xyz_decimals);
+    feed_word(travel_feed_, true);
+    buffer_ += '\n';
+    estimate_.add_move(dx, dy, 0, 0, static_cast<double>(travel_feed_) / 60.0);
+    x_ = x;
+    y_ = y;
+    xy_known_ = true;
+    if (lifted) move_z(layer_z_);
+  }
+
+  void extrude_to(const geometry::Point2& point, double e_per_mm, std::int64_t feed) {
+    const auto x = to_scaled(point.x, GcodeFormat::xyz_decimals);
+    const auto y = to_scaled(point.y, GcodeFormat::xyz_decimals);
+    if (x == x_ && y == y_) return;
+    if (retracted_) {
+      move_e(retract_steps_, retract_feed_);
+      retracted_ = false;
+    }
+    const double dx = static_cast<double>(x - x_) / 1000.0;
+    const double dy = static_cast<double>(y - y_) / 1000.0;
+    const double length = std::hypot(dx, dy);
+    const auto de = to_scaled(length * e_per_mm, GcodeFormat::e_decimals);
+    buffer_ += "G1 X";
+    append_fixed(buffer_, x, GcodeFormat::xyz_decimals);
+    buffer_ += " Y";
+    append_fixed(buffer_, y, GcodeFormat::xyz_decimals);
+    if (de != 0) {
+      e_ += de;
+      filament_steps_ += de;
+      buffer_ += " E";
+      append_fixed(buffer_, w_.relative_e_ ? de : e_, GcodeFormat::e_decimals);
+      grow_box(x_, y_);
+      grow_box(x, y);
+    }
+    feed_word(feed, false);
+    buffer_ += '\n';
+    estimate_.add_move(dx, dy, 0, static_cast<double>(de) / 1e5, static_cast<double>(feed) / 60.0);
+    x_ = x;
+    y_ = y;
+  }
+
+  void grow_box(std::int64_t x_steps, std::int64_t y_steps) {
+    const double x = static_cast<double>(x_steps) / 1000.0;
+    const double y = static_cast<double>(y_steps) / 1000.0;
+    const double z = static_cast<double>(z_) / 1000.0;
+    auto& box = summary_.extrusion_box;
+    if (!summary_.has_extrusion) {
+      summary_.has_extrusion = true;
+      box = {x, y, z, x, y, z};
+      return;
+    }
+    box.min_x = std::min(box.min_x, x);
+    box.min_y = std::min(box.min_y, y);
+    box.min_z = std::min(box.min_z, z);
+    box.max_x = std::max(box.max_x, x);
+    box.max_y = std::max(box.max_y, y);
+    box.max_z = std::max(box.max_z, z);
+  }
+
+  // --- pause and end ---
+  void pause(const geometry::PausePoint& point) {
+    summary_.pauses.push_back(point);
+    summary_.pause_lines.push_back(next_line());
+    if (w_.pause_.mode == PauseMode::host) {
+      buffer_ += "@pause ";
+      buffer_ += point.reason;
+      buffer_ += " layer=";
+      append_integer(buffer_, point.after_layer);
+      buffer_ += " z=";
+      append_fixed_untrimmed(buffer_, to_scaled(point.z, 3), 3);
+      buffer_ += '\n';
+      // The host's resume restores the feed rate, but the next move need not rely on it.
+      forget_feed();
+      return;
+    }
+    PauseState state;
+    state.x = static_cast<double>(x_) / 1000.0;
+    state.y = static_cast<double>(y_) / 1000.0;
+    state.z = static_cast<double>(z_) / 1000.0;
+    state.e = static_cast<double>(e_) / 1e5;
+    state.relative_e = w_.relative_e_;
+    buffer_ += ";PAUSE:";
+    buffer_ += point.reason;
+    buffer_ += " after_layer=";
+    append_integer(buffer_, point.after_layer);
+    buffer_ += " z=";
+    append_xyz(buffer_, point.z);
+    buffer_ += " mode=";
+    buffer_ += to_string(w_.pause_.mode);
+    buffer_ += '\n';
+    buffer_ += firmware_pause_sequence(w_.pause_, state).text();
+    forget_feed();
+  }
+
+  void finish() {
+    buffer_ += "M107\n";
+    append_block(buffer_, w_.end_gcode_);
+    const double filament_mm = static_cast<double>(filament_steps_) / 1e5;
+    summary_.filament_mm = filament_mm;
+    summary_.filament_g = filament_mm * w_.filament_area_mm2_ * w_.filament_density_g_cm3_ / 1000.0;
+    summary_.estimated_time_s = estimate_.total_s();
+    buffer_ += "; filament used [mm]: ";
+    append_number(buffer_, filament_mm, 2);
+    buffer_ += "\n; filament used [g]: ";
+    append_number(buffer_, summary_.filament_g, 2);
+    buffer_ += "\n; estimated printing time [s]: ";
+    append_number(buffer_, summary_.estimated_time_s, 0);
+    buffer_ += '\n';
+    flush();
+    summary_.lines = lines_;
+    out_.flush();
+  }
+
+  const GcodeWriter& w_;
+  std::ostream& out_;
+  GcodeDialect dialect_;
+  GcodeTimeEstimate estimate_;
+  GcodeSummary summary_;
+  std::string buffer_;
+  std::size_t counted_ = 0;  // bytes of buffer_ whose newlines are in lines_
+  std::size_t lines_ = 0;
+
+  // Position as written, in steps of 0.001 mm; E in steps of 0.00001 mm (absolute E counter).
+  std::int64_t x_ = 0, y_ = 0, z_ = 0, layer_z_ = 0, e_ = 0;
+  bool xy_known_ = false, z_known_ = false, retracted_ = false;
+  std::int64_t filament_steps_ = 0;
+  std::int64_t retract_steps_ = 0, lift_steps_ = 0;
+  std::int64_t retract_feed_ = 0, travel_feed_ = 0, z_feed_ = 0;
+  std::int64_t last_feed_ = -1, last_g0_feed_ = -1, last_g1_feed_ = -1;
+  bool feature_known_ = false;
+  int feature_ = 0;
+};
+
+GcodeSummary GcodeWriter::write(const geometry::LayerStack& stack, std::ostream& out) const {
+  GcodeWriteSession session(*this, out);
+  return session.run(stack);
+}
+
+}  // namespace zipfab::printer

@@ -1,0 +1,35 @@
+// zipfab: the operator's command line. Thin: every command calls the libraries.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "profiles/input_error.hpp"
+#include "tools/zipfab/commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace zipfab::cli;
+  CLI::App app{"zipfab: slice, embed a mesh, and print with a pause for the fabric"};
+  app.require_subcommand(1);
+  CommandBody body;
+  add_settings_command(app, body);
+  add_slice_command(app, body);
+  add_gcode_stats_command(app, body);
+  add_stream_command(app, body);
+  add_ports_command(app, body);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    int code = app.exit(error);
+    return code == 0 ? exit_ok : exit_bad_input;
+  }
+  spdlog::set_level(spdlog::level::warn);
+  try {
+    return body ? body() : exit_bad_input;
+  } catch (const zipfab::InputError& error) {
+    std::cerr << "zipfab: " << error.what() << "\n";
+    return exit_bad_input;
+  } catch (const std::exception& error) {
+    std::cerr << "zipfab: " << error.what() << "\n";
+    return exit_failure;
+  }
+}
