@@ -1,5 +1,7 @@
 #include "geometry/path_order.hpp"
 
+#include "geometry/travel_area.hpp"
+
 #include <algorithm>
 #include <functional>
 #include <limits>
@@ -275,10 +277,18 @@ std::vector<ExtrusionPath> PathOrder::order(std::vector<IslandToolpaths>&& islan
     });
     open.erase(std::find(open.begin(), open.end(), next));
     IslandToolpaths& island = islands[next];
+    const std::size_t first = out.size();
     WallForest(island.walls).emit(position, out);
     order_lines(island.gap_fill, position, out);
     order_lines(island.skin, position, out);
     order_lines(island.infill, position, out);
+    // Travel between the paths of one island that stays over it needs no retraction.
+    const TravelArea area(island.outline);
+    for (std::size_t i = first + 1; i < out.size(); ++i) {
+      const auto& from = out[i - 1];
+      const Point2& end = from.closed ? from.points.front() : from.points.back();
+      out[i].travel_inside = area.contains_segment(end, out[i].points.front());
+    }
   }
   return out;
 }

@@ -1,4 +1,5 @@
-// LayerStack: the sliced part as typed, ordered extrusion paths per layer (slicer -> G-code writer).
+// LayerStack: the sliced part as typed, ordered extrusion paths per layer (slicer -> G-code
+// writer).
 #pragma once
 
 #include <optional>
@@ -19,15 +20,18 @@ struct ExtrusionPath {
   std::vector<Point2> points;  // in print order
   bool closed = false;         // a loop: the nozzle returns to points.front() at the end
   double width = 0.4;          // mm
-  double flow = 1.0;           // region-rule multiplier (extrusion_multiplier is applied by the writer)
+  double flow = 1.0;  // region-rule multiplier (extrusion_multiplier is applied by the writer)
+  // The straight travel from the previous path's end to points.front() stays over the part's
+  // own area, so the writer need not retract for it (an ooze there lands on the part).
+  bool travel_inside = false;
 };
 
 struct LayerToolpaths {
-  int index = 0;        // 0-based over the whole print
-  double z = 0;         // mm, nozzle height when printing this layer (top of the layer)
-  double height = 0;    // mm, layer thickness
+  int index = 0;      // 0-based over the whole print
+  double z = 0;       // mm, nozzle height when printing this layer (top of the layer)
+  double height = 0;  // mm, layer thickness
   profiles::Region region = profiles::Region::plain;
-  int region_layer = 0;  // index of this layer inside its region
+  int region_layer = 0;              // index of this layer inside its region
   std::vector<ExtrusionPath> paths;  // in print order
 };
 
@@ -46,8 +50,9 @@ struct BoundingBox3 {
 struct LayerStack {
   std::vector<LayerToolpaths> layers;
   std::optional<PausePoint> mesh_pause;
-  double bonding_flow = 0;  // flow of the first upper layer's non-outer-wall features; 0 without mesh
-  BoundingBox3 part_box;    // mm, the part as placed on the bed
+  double bonding_flow =
+      0;                  // flow of the first upper layer's non-outer-wall features; 0 without mesh
+  BoundingBox3 part_box;  // mm, the part as placed on the bed
 };
 
 }  // namespace zipfab::geometry

@@ -240,6 +240,7 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
 
   for (const Island& island : islands) {
     IslandToolpaths out;
+    out.outline = island;
     Paths all_loops;
     for (int k = 0; k < wall_count; ++k) {
       // A loop narrower than min_loop_width would mostly overlap itself; gap fill does better.

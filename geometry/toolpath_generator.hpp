@@ -29,6 +29,7 @@ struct IslandToolpaths {
   std::vector<ExtrusionPath> gap_fill;            // typed skin; width = the gap's line spacing
   std::vector<ExtrusionPath> skin;
   std::vector<ExtrusionPath> infill;
+  Island outline;  // the island's contour and holes: travel that stays inside needs no retraction
 };
 
 class ToolpathGenerator {

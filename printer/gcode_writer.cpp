@@ -300,7 +300,7 @@ class GcodeWriteSession {
       const double speed = first ? w_.first_layer_speed_mm_s_ : w_.feature_speed_mm_s_[feature];
       const std::int64_t feed = feed_of(speed);
       const double e_per_mm = w_.e_per_mm(path.width, layer.height, path.flow);
-      travel_to(path.points.front());
+      travel_to(path.points.front(), path.travel_inside);
       for (std::size_t i = 1; i < path.points.size(); ++i)
         extrude_to(path.points[i], e_per_mm, feed);
       if (path.closed && path.points.size() >= 3) extrude_to(path.points.front(), e_per_mm, feed);
@@ -331,7 +331,8 @@ class GcodeWriteSession {
     estimate_.add_move(0, 0, 0, static_cast<double>(de) / 1e5, static_cast<double>(feed) / 60.0);
   }
 
-  void travel_to(const geometry::Point2& point) {
+  // `inside`: the travel stays over the part (PathOrder decides), so it is not retracted.
+  void travel_to(const geometry::Point2& point, bool inside) {
     const auto x = to_scaled(point.x, GcodeFormat::xyz_decimals);
     const auto y = to_scaled(point.y, GcodeFormat::xyz_decimals);
     if (xy_known_ && x == x_ && y == y_) return;
@@ -339,7 +340,7 @@ class GcodeWriteSession {
     const double dy = static_cast<double>(y - y_) / 1000.0;
     const double distance = std::hypot(dx, dy);
     bool lifted = false;
-    if (xy_known_ && retract_steps_ > 0 && distance > w_.retract_min_travel_) {
+    if (xy_known_ && !inside && retract_steps_ > 0 && distance > w_.retract_min_travel_) {
       if (!retracted_) {
         move_e(-retract_steps_, retract_feed_);
         retracted_ = true;

@@ -325,3 +325,16 @@ TEST(SliceCli, SettingsCommandPrintsTheTable) {
   auto markdown = run_zipfab("settings --markdown");
   EXPECT_EQ(markdown.out, read_text(source_dir / "docs/profiles.md"));
 }
+
+TEST(SliceCli, RetractsOnlyWhenTravelLeavesThePart) {
+  // Travel inside one island stays over the part and is not retracted; between the 12 teeth
+  // of the arc it is, at most once per tooth and layer.
+  auto box = slice("retract-box", box_stl, "--printer generic-marlin --material pla");
+  ASSERT_EQ(box.result.exit_code, 0) << box.result.err;
+  EXPECT_EQ(box.stats.retractions, 0u);
+  auto arc = slice("retract-arc", (source_dir / "examples/parts/tooth-arc-12.stl").string(),
+                   "--printer generic-marlin --material pla");
+  ASSERT_EQ(arc.result.exit_code, 0) << arc.result.err;
+  EXPECT_GE(arc.stats.retractions, 11u * 10u);
+  EXPECT_LE(arc.stats.retractions, 12u * 10u);
+}
