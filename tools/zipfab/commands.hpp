@@ -23,5 +23,7 @@ void add_slice_command(CLI::App& app, CommandBody& body);
 void add_gcode_stats_command(CLI::App& app, CommandBody& body);
 void add_stream_command(CLI::App& app, CommandBody& body);
 void add_ports_command(CLI::App& app, CommandBody& body);
+void add_embed_command(CLI::App& app, CommandBody& body);
+void add_design_command(CLI::App& app, CommandBody& body);
 
 }  // namespace zipfab::cli

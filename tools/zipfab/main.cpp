@@ -16,6 +16,8 @@ int main(int argc, char** argv) {
   add_gcode_stats_command(app, body);
   add_stream_command(app, body);
   add_ports_command(app, body);
+  add_embed_command(app, body);
+  add_design_command(app, body);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

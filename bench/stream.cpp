@@ -1,0 +1,210 @@
+// bench/stream: streams the same short-segment G-code through `zipfab stream` (credit window and
+// ping-pong) and through Printrun's printcore against the same zipfab-sim, at 115200 and 250000
+// baud, and prints lines per second, the fraction of the link's byte capacity used, receive
+// buffer overflows and the ratio zipfab/printcore. Run by hand; never part of ctest.
+//
+//   build/bench/stream [--lines N] [--keep DIR]
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path binary_dir = ZIPFAB_BINARY_DIR;
+
+// Short segments along arcs of a few millimetres, as the curved teeth of a chain give: every
+// line a G1 with X, Y and E, the feed rate only where it changes (as slicers write it).
+std::uint64_t write_gcode(const fs::path& path, int lines) {
+  std::ofstream out(path);
+  out << "; bench/stream: short segments\nG90\nM82\nG92 E0\nG1 F1800\n";
+  double e = 0;
+  int layer = 0;
+  for (int i = 0; i < lines; ++i) {
+    if (i % 2000 == 0) {
+      out << ";LAYER:" << layer << "\nG1 Z" << 0.2 * (layer + 1) << " F600\nG1 F1800\n";
+      ++layer;
+    }
+    double angle = i * 0.04;
+    double radius = 8 + 3 * std::sin(i * 0.013);
+    e += 0.012 + 0.0005 * (i % 5);
+    out << fmt::format("G1 X{:.3f} Y{:.3f} E{:.5f}\n", 100 + radius * std::cos(angle),
+                       100 + radius * std::sin(angle), e);
+  }
+  out << "M400\n";
+  out.close();
+  return fs::file_size(path);
+}
+
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& out, const fs::path& err) {
+  std::cout.flush();
+  std::fflush(nullptr);  // the child must not inherit unwritten output
+  pid_t pid = ::fork();
+  if (pid == 0) {
+    std::vector<char*> raw;
+    for (auto arg : argv) raw.push_back(::strdup(arg.c_str()));
+    raw.push_back(nullptr);
+    if (!std::freopen(out.c_str(), "w", stdout)) ::_exit(126);
+    if (!std::freopen(err.c_str(), "w", stderr)) ::_exit(126);
+    if (!std::freopen("/dev/null", "r", stdin)) ::_exit(126);
+    ::execv(raw[0], raw.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+struct Result {
+  bool ok = false;
+  double seconds = 0;      // first to last executed command, as the simulator saw them
+  std::int64_t lines = 0;  // commands executed
+  std::int64_t bytes = 0;  // bytes that reached the firmware
+  std::int64_t overflows = 0;
+  std::int64_t resends = 0;
+  std::string note;
+};
+
+// Runs one host against a fresh simulator and reads the simulator's trace.
+Result run_host(const std::string& host, long baud, bool advanced_ok, const fs::path& gcode,
+                const fs::path& dir) {
+  fs::create_directories(dir);
+  auto link = dir / "printer.pty";
+  auto trace = dir / "trace.jsonl";
+  fs::remove(link);
+  std::vector<std::string> sim_argv = {(binary_dir / "tools" / "zipfab-sim").string(),
+                                       "--link",
+                                       link.string(),
+                                       "--trace",
+                                       trace.string(),
+                                       "--baud",
+                                       std::to_string(baud)};
+  if (advanced_ok) sim_argv.push_back("--advanced-ok");
+  pid_t sim = spawn(sim_argv, dir / "sim.out", dir / "sim.err");
+  for (int i = 0; i < 500 && !fs::exists(link); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::vector<std::string> host_argv;
+  if (host == "printcore") {
+    // Printrun imports with the system interpreter only (BUILD-NOTES.md).
+    std::string script =
+        "import sys, time\n"
+        "from printrun.printcore import printcore\n"
+        "from printrun import gcoder\n"
+        "p = printcore(sys.argv[1], int(sys.argv[2]))\n"
+        "t = time.time()\n"
+        "while not p.online and time.time() - t < 20: time.sleep(0.01)\n"
+        "if not p.online: sys.exit('printcore: not online')\n"
+        "lines = [l.rstrip('\\n') for l in open(sys.argv[3])]\n"
+        "p.startprint(gcoder.LightGCode(lines))\n"
+        "while p.printing: time.sleep(0.02)\n"
+        "time.sleep(0.2)\n"
+        "p.disconnect()\n";
+    std::ofstream(dir / "printcore_run.py") << script;
+    host_argv = {"/usr/bin/python3", (dir / "printcore_run.py").string(), link.string(),
+                 std::to_string(baud), gcode.string()};
+  } else {
+    host_argv = {(binary_dir / "tools" / "zipfab").string(),
+                 "stream",
+                 gcode.string(),
+                 "--port",
+                 link.string(),
+                 "--printer",
+                 "generic-marlin",
+                 "--yes",
+                 "--set",
+                 "serial_baud=" + std::to_string(baud),
+                 "--window",
+                 host == "zipfab-credit" ? "credit" : "ping-pong"};
+  }
+  pid_t pid = spawn(host_argv, dir / "host.out", dir / "host.err");
+  int code = wait_for(pid);
+  ::kill(sim, SIGTERM);
+  wait_for(sim);
+
+  Result result;
+  std::ifstream in(trace);
+  std::string line;
+  std::optional<double> first, last;
+  while (std::getline(in, line)) {
+    auto value = nlohmann::json::parse(line, nullptr, false);
+    if (value.is_discarded()) continue;
+    auto type = value.value("type", "");
+    if (type == "cmd") {
+      double t = value["t_s"].get<double>();
+      if (!first) first = t;
+      last = t;
+      ++result.lines;
+    } else if (type == "stats") {
+      result.bytes = value["bytes_received"].get<std::int64_t>();
+      result.overflows = value["rx_overflows"].get<std::int64_t>();
+      result.resends = value["resends_requested"].get<std::int64_t>();
+    }
+  }
+  result.ok = code == 0 && first && last && *last > *first;
+  if (first && last) result.seconds = *last - *first;
+  if (code != 0)
+    result.note = fmt::format("host exit {}; see {}", code, (dir / "host.err").string());
+  return result;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int lines = 8000;
+  fs::path dir = fs::temp_directory_path() / "zipfab-bench-stream";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    std::string key = argv[i];
+    if (key == "--lines") lines = std::atoi(argv[i + 1]);
+    if (key == "--keep") dir = argv[i + 1];
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  auto gcode = dir / "segments.gcode";
+  auto size = write_gcode(gcode, lines);
+  std::cout << fmt::format("bench/stream: {} short segments ({} bytes) through zipfab-sim\n\n",
+                           lines, size);
+  std::cout << fmt::format("{:>7} {:<14} {:>9} {:>9} {:>10} {:>9} {:>9}\n", "baud", "host",
+                           "lines/s", "time s", "link used", "overflow", "resends");
+  for (long baud : {115200L, 250000L}) {
+    std::optional<double> printcore_rate;
+    std::vector<std::pair<std::string, Result>> rows;
+    for (std::string host : {"printcore", "zipfab-ping", "zipfab-credit"}) {
+      bool advanced = host == "zipfab-credit";
+      auto result = run_host(host, baud, advanced, gcode, dir / fmt::format("{}-{}", host, baud));
+      double rate = result.seconds > 0 ? result.lines / result.seconds : 0;
+      double capacity = baud / 10.0;  // 8N1: 10 bits per byte
+      double used = result.seconds > 0 ? result.bytes / result.seconds / capacity : 0;
+      if (host == "printcore" && result.ok) printcore_rate = rate;
+      std::string ratio = printcore_rate && host != "printcore"
+                              ? fmt::format("  zipfab/printcore {:.2f}", rate / *printcore_rate)
+                              : "";
+      std::cout << fmt::format("{:>7} {:<14} {:>9.0f} {:>9.2f} {:>9.1f}% {:>9} {:>9}{}{}\n", baud,
+                               host, rate, result.seconds, used * 100, result.overflows,
+                               result.resends, ratio, result.ok ? "" : "  FAILED: " + result.note);
+      std::cout.flush();
+    }
+  }
+  std::cout << "\nlink used: bytes that reached the firmware / (baud / 10) over the time from the "
+               "first to the last executed command. Goal: >= 90 % with the credit window, 0 "
+               "overflows.\n";
+  return 0;
+}

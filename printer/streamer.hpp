@@ -1,0 +1,253 @@
+// Streamer: sends a G-code file to the firmware over a Link, owns the job's state, runs host
+// pauses.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "printer/gcode_source.hpp"
+#include "printer/host_pause.hpp"
+#include "printer/host_pause_modes.hpp"
+#include "printer/line_protocol.hpp"
+#include "printer/link.hpp"
+#include "printer/print_job_state.hpp"
+#include "printer/printer_reply.hpp"
+#include "printer/temperature_tracker.hpp"
+
+namespace zipfab::profiles {
+class Settings;
+}
+
+namespace zipfab::printer {
+
+// The handshake failed: nothing was printed.
+class StreamError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// What the firmware said about itself (M115 and the form of its oks).
+struct FirmwareInfo {
+  std::map<std::string, std::string> fields;  // FIRMWARE_NAME, PROTOCOL_VERSION, ...
+  std::map<std::string, bool> capabilities;   // "AUTOREPORT_TEMP" -> true, ...
+  bool advanced_ok = false;                   // oks carry N, P and B (Marlin ADVANCED_OK)
+  bool capability(const std::string& name) const;
+  std::string name() const;  // FIRMWARE_NAME, or "unknown firmware"
+};
+
+// How many lines may be in flight.
+enum class WindowMode {
+  automatic,  // credit window when the firmware reports ADVANCED_OK, ping-pong otherwise
+  ping_pong,  // one line, wait for its ok
+  credit,     // up to the free buffer slots the oks report, within the receive buffer
+};
+
+struct StreamerOptions {
+  WindowMode window = WindowMode::automatic;
+  std::size_t rx_buffer_bytes = 128;  // rx_buffer_bytes: never more bytes unacknowledged
+  int command_buffer_lines = 4;       // command_buffer_lines: slots before the first B report
+  std::size_t max_line_bytes = 96;    // max_line_bytes
+  long baud = 115200;                 // serial_baud: for how long bytes take on the wire
+
+  double reply_timeout_s = 6;            // silence (no ok, busy, ...) before an M105 probe
+  double long_command_timeout_s = 1800;  // same while G28/G29/M109/M190/M400/M0/G4 run
+  double probe_timeout_s = 4;            // after each probe
+  int probe_attempts = 2;                // probes before "printer not responding"
+  double connect_timeout_s = 20;         // whole handshake
+  double boot_quiet_s = 1.5;             // a line this quiet counts as a booted printer
+  double resend_quiet_s = 0.05;          // after a Resend: quiet that ends stale replies
+  int max_resend_repeats = 12;           // requests for the same line before the job fails
+  std::size_t history_lines = 512;       // lines kept for re-sending (> any window)
+  int autoreport_interval_s = 2;         // M155 S<n> when the firmware offers it
+  double paused_poll_s = 5;              // M105 while paused without auto-report
+  double bed_tolerance_c = 10;           // paused: warn when the bed falls this far below target
+  bool resume_when_responding = false;   // leave "not responding" by itself when replies return
+
+  // The printer profile's buffer sizes, line limit and baud rate.
+  static StreamerOptions from_settings(const profiles::Settings& settings);
+};
+
+// A pause that waits for the operator (mesh, manual, firmware not responding).
+struct PauseEvent {
+  PauseReason reason = PauseReason::none;
+  std::string message;
+  int layer = -1;       // from "@pause mesh layer=<n>"; else the last acknowledged layer
+  double marker_z = 0;  // from "z=<z>"
+  PauseState recorded;  // position recorded with M114 (mesh and operator pauses)
+  std::uint64_t last_acked_file_line = 0;
+};
+
+// What the streamer tells its user (the CLI, the daemon). Called on the streamer's thread;
+// implementations must not block for long (hand the event to another thread).
+class StreamerObserver {
+ public:
+  virtual ~StreamerObserver() = default;
+  virtual void on_state(const PrintJobState& /*state*/) {}
+  virtual void on_paused(const PauseEvent& /*event*/) {}
+  virtual void on_temperatures(const TemperatureTracker& /*temperatures*/) {}
+  virtual void on_message(const std::string& /*text*/) {}
+};
+
+class Streamer {
+ public:
+  Streamer(Link& link, const profiles::Settings& settings, StreamerOptions options,
+           StreamerObserver* observer = nullptr);
+  ~Streamer();
+
+  // Reads the whole file once (constant memory): line limits and host lines are checked
+  // here, before anything is sent. Throws InputError (LineTooLongError) naming the line.
+  // `known`: the result of GcodeSource::scan of the same file with the same line limit, when the
+  // caller already ran it (it is not repeated).
+  const GcodeScan& prepare(const std::filesystem::path& gcode, const GcodeScan* known = nullptr);
+
+  // Waits for "start" or a quiet line, M110 N0, M115 (capabilities), M155 where offered.
+  // Throws StreamError when the firmware does not answer.
+  void connect();
+
+  // Streams the prepared file until the job ends (done, cancelled, failed, interrupted).
+  PrintJobState run();
+
+  // Thread-safe requests; the streamer acts on them between lines.
+  void resume();  // confirm the mesh / resume a pause / leave "not responding"
+  void pause();   // manual pause: park as for the mesh
+  void cancel();  // stop streaming, run the profile's cancel_gcode
+
+  PrintJobState snapshot() const;
+  TemperatureTracker temperatures() const;
+  const FirmwareInfo& firmware() const { return firmware_; }
+  bool credit_window() const { return credit_mode_; }
+
+ private:
+  struct SourceRef {
+    std::uint64_t file_line = 0;
+    int layer = -1;
+    std::uint64_t end_offset = 0;
+  };
+  struct InFlight {
+    std::optional<std::int64_t> n;  // none: an unnumbered emergency command (M108)
+    std::size_t bytes = 0;
+    bool long_command = false;
+    bool m105 = false;
+    std::optional<SourceRef> source;
+    std::string command;
+  };
+  struct HistoryEntry {
+    std::int64_t n = 0;
+    std::string framed;
+    std::string command;
+    std::optional<SourceRef> source;
+  };
+  enum class Phase {
+    connecting,
+    streaming,
+    recording,  // M400 + M114 before a pause
+    parking,
+    paused,
+    resuming,
+    cancelling,  // waiting for lines in flight
+    cancel_sequence,
+  };
+  using Clock = std::chrono::steady_clock;
+
+  void loop_once();
+  void pump();
+  bool window_allows(std::size_t bytes) const;
+  void send_new(const std::string& command, std::optional<SourceRef> source);
+  void send_history(const HistoryEntry& entry);
+  void write_line(const std::string& framed, InFlight entry);
+  void send_probe();
+  void handle_line(const std::string& line);
+  void handle_ok(const PrinterReply& reply);
+  void handle_resend(std::int64_t line);
+  void handle_error(const PrinterReply& reply);
+  void handle_action(const PrinterReply& reply);
+  void check_timers(Clock::time_point now);
+  void handle_requests();
+  void advance_phase();
+  void finish_settle();
+  void ack_front();
+  void ack_through_number(std::int64_t n);
+  void begin_pause(PauseReason reason, int layer, double marker_z);
+  void begin_resume();
+  void begin_cancel();
+  void enter_paused();
+  void stall(const std::string& why);
+  bool idle() const;
+  void finish(JobState state, const std::string& message);
+  void set_state(JobState state, PauseReason reason = PauseReason::none,
+                 const std::string& message = {});
+  void message(const std::string& text);
+  std::string where() const;  // "last acknowledged line ..."
+
+  Link& link_;
+  const profiles::Settings& settings_;
+  StreamerOptions options_;
+  StreamerObserver* observer_;
+  LineProtocol protocol_;
+  HostPause host_pause_;
+  MotionModes modes_;
+
+  mutable std::mutex mutex_;  // guards job_ and temps_ for snapshot()
+  PrintJobState job_;
+  TemperatureTracker temps_;
+
+  FirmwareInfo firmware_;
+  bool connected_ = false;
+  bool credit_mode_ = false;
+  Phase phase_ = Phase::connecting;
+
+  std::optional<std::filesystem::path> path_;
+  GcodeScan scan_;
+  std::unique_ptr<GcodeSource> source_;
+  std::optional<SourceCommand> lookahead_;
+  bool source_done_ = false;
+
+  std::deque<InFlight> inflight_;
+  std::size_t inflight_bytes_ = 0;
+  int free_slots_ = -1;      // B of the last ok; -1 before the first
+  int max_free_slots_ = -1;  // largest B seen: the queue holds that + 1 when idle
+  std::size_t queued_known_ =
+      0;  // oldest lines in flight known to sit in the queue, not the RX ring
+  std::deque<HistoryEntry> history_;
+  std::deque<std::string> queue_;  // host commands waiting to be sent
+  std::int64_t resend_next_ = 1;   // re-send cursor: [resend_next_, resend_end_]
+  std::int64_t resend_end_ = 0;
+
+  bool settling_ = false;  // after a Resend: waiting for stale replies to end
+  std::int64_t settle_line_ = 0;
+  std::size_t stale_expected_ = 0;
+  Clock::duration settle_quiet_{};
+  Clock::time_point settle_deadline_{};
+  std::int64_t repeat_line_ = -1;
+  int repeats_ = 0;
+
+  Clock::time_point last_heard_{};
+  int probes_sent_ = 0;
+  bool stalled_ = false;
+  bool firmware_waits_user_ = false;
+  bool prompt_open_ = false;  // //action:prompt_begin ... prompt_end: answered with M876
+
+  PauseReason pause_reason_ = PauseReason::none;
+  PauseEvent pause_event_;
+  std::optional<Position> position_;
+  int position_requests_ = 0;
+  HostPause::Plan plan_;
+  Clock::time_point next_watch_{};
+  bool bed_warned_ = false;
+
+  std::atomic<bool> want_resume_{false};
+  std::atomic<bool> want_pause_{false};
+  std::atomic<bool> want_cancel_{false};
+};
+
+}  // namespace zipfab::printer
