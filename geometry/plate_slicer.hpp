@@ -10,9 +10,8 @@ namespace zipfab::geometry {
 class PlateSlicer {
  public:
   // `settings` should have center_part false (plates are laid out in bed coordinates). Teeth are
-  // sliced one by one: the Slicer clips each island against its whole layer, so many small
-  // islands in one call cost quadratically; teeth never share an island, so the result is the
-  // same. Per layer the teeth follow each other along their segments, segments in plate order.
+  // sliced one by one and, per layer, follow each other along their segments, segments in plate
+  // order: the print goes down the chain instead of hopping between teeth nearest-first.
   static LayerStack slice(const DesignPipeline& pipeline, const Plate& plate,
                           const profiles::Settings& settings);
 };

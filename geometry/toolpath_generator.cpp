@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "geometry/mesh_slicer.hpp"
@@ -31,6 +32,35 @@ Paths offset(const Paths& in, double delta_units,
   ClipperLib::ClipperOffset offsetter(2.0);  // miter limit 2 keeps right-angle corners square
   offsetter.AddPaths(in, ClipperLib::jtMiter, end);
   offsetter.Execute(out, delta_units);
+  return out;
+}
+
+struct UnitBox {
+  ClipperLib::cInt min_x = std::numeric_limits<ClipperLib::cInt>::max(), min_y = min_x;
+  ClipperLib::cInt max_x = std::numeric_limits<ClipperLib::cInt>::min(), max_y = max_x;
+  void add(const ClipperLib::Path& path) {
+    for (const auto& p : path) {
+      min_x = std::min(min_x, p.X), max_x = std::max(max_x, p.X);
+      min_y = std::min(min_y, p.Y), max_y = std::max(max_y, p.Y);
+    }
+  }
+  bool meets(const UnitBox& other) const {
+    return max_x >= other.min_x && min_x <= other.max_x && max_y >= other.min_y &&
+           min_y <= other.max_y;
+  }
+};
+
+// The polygons of `paths` whose bounding box meets `near`'s: enough to clip `near` against,
+// and on a plate of many small teeth far cheaper than the whole layer.
+Paths paths_near(const Paths& paths, const Paths& near) {
+  UnitBox box;
+  for (const auto& path : near) box.add(path);
+  Paths out;
+  for (const auto& path : paths) {
+    UnitBox path_box;
+    path_box.add(path);
+    if (path_box.meets(box)) out.push_back(path);
+  }
   return out;
 }
 
@@ -273,8 +303,10 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
         wall_count > 0 ? offset(inner, params_.infill_overlap_percent / 100.0 * lw) : inner;
     Paths skin_area, infill_area;
     if (rule.skin) {
-      skin_area = boolean(fill_clip, supported, ClipperLib::ctDifference);
-      if (rule.infill) infill_area = boolean(fill_clip, supported, ClipperLib::ctIntersection);
+      const Paths local_supported = paths_near(supported, fill_clip);
+      skin_area = boolean(fill_clip, local_supported, ClipperLib::ctDifference);
+      if (rule.infill)
+        infill_area = boolean(fill_clip, local_supported, ClipperLib::ctIntersection);
     } else if (rule.infill) {
       infill_area = fill_clip;  // no solid skin: the whole inside is sparse
     }

@@ -45,6 +45,10 @@ AtomicFileSet::~AtomicFileSet() {
 std::ofstream& AtomicFileSet::open(const std::string& name) {
   auto entry = std::make_unique<Entry>();
   entry->final_path = directory_ / name;
+  // Renaming over a device or a pipe (an output named /dev/null) would replace it with a file.
+  if (fs::exists(entry->final_path) && !fs::is_regular_file(entry->final_path))
+    throw std::runtime_error(entry->final_path.string() +
+                             " exists and is not a regular file; not replacing it");
   entry->temp_path = directory_ / ("." + name + ".tmp-" + std::to_string(::getpid()));
   entry->stream.open(entry->temp_path, std::ios::binary | std::ios::trunc);
   if (!entry->stream)

@@ -4,31 +4,14 @@
 #include <cmath>
 #include <numbers>
 
+#include "printer/gcode_text.hpp"
+
 namespace zipfab::printer {
 
 namespace {
 
 constexpr double e_epsilon = 1e-9;
 constexpr double xy_epsilon = 1e-9;
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-}
-bool is_digit(char c) {
-  return c >= '0' && c <= '9';
-}
-bool is_alpha(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
-}
-char upper(char c) {
-  return c >= 'a' && c <= 'z' ? static_cast<char>(c - 32) : c;
-}
-
-std::string_view trim(std::string_view text) {
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return text;
-}
 
 // Parses a G-code number (no exponent: "E" is an axis) at the start of text; returns the
 // characters used, 0 if there is no number.

@@ -3,19 +3,11 @@
 #include <charconv>
 #include <string>
 
+#include "printer/gcode_text.hpp"
+
 namespace zipfab::printer {
 
 namespace {
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
-}
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && is_space(s.front())) s.remove_prefix(1);
-  while (!s.empty() && is_space(s.back())) s.remove_suffix(1);
-  return s;
-}
 
 // Like strtol: optional sign then digits; nullopt when there are no digits.
 std::optional<std::int64_t> leading_integer(std::string_view s) {

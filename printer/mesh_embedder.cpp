@@ -10,6 +10,7 @@
 
 #include "printer/gcode_format.hpp"
 #include "printer/gcode_reader.hpp"
+#include "printer/gcode_text.hpp"
 #include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
@@ -20,22 +21,6 @@ namespace {
 constexpr double z_tolerance = 0.0015;   // mm: slicers write Z with 3 decimals
 constexpr double new_layer_dz = 0.0005;  // files without markers: a new Z of extrusion
 constexpr std::int64_t e_scale = GcodeFormat::e_scale;
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\f' || c == '\v';
-}
-bool is_digit(char c) {
-  return c >= '0' && c <= '9';
-}
-char upper(char c) {
-  return c >= 'a' && c <= 'z' ? static_cast<char>(c - 32) : c;
-}
-
-std::string_view trim(std::string_view text) {
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return text;
-}
 
 bool parse_int(std::string_view text, int& value) {
   text = trim(text);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 
+#include "printer/gcode_text.hpp"
+
 namespace zipfab::printer {
 
 namespace {
@@ -41,16 +43,6 @@ constexpr std::array<std::string_view, 9> off_part_names = {
 template <std::size_t N>
 bool contains(const std::array<std::string_view, N>& names, std::string_view name) {
   return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-bool is_space(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\n';
-}
-
-std::string_view trim(std::string_view text) {
-  while (!text.empty() && is_space(text.front())) text.remove_prefix(1);
-  while (!text.empty() && is_space(text.back())) text.remove_suffix(1);
-  return text;
 }
 
 // The comment text of a line that is only a comment ("" otherwise), trimmed.

@@ -123,8 +123,10 @@ TEST(SimPrintcore, PrintsAFileToTheEndThroughCorruptedLines) {
   o.seed = 3;
   const SimStats s = print_and_compare(o);
   EXPECT_GT(s.checksum_errors, 0);
-  // A corrupted "N-1 M110" loses its M110 and fails the sequence check instead.
-  EXPECT_EQ(s.checksum_errors + s.line_number_errors, s.corrupted_lines);
+  // Every corrupted line is refused (a corrupted "N-1 M110" loses its M110 and fails the
+  // sequence check instead). Lines printcore had in flight beside it, such as its own M105
+  // polls, come back as line-number errors too, so there can be more errors, never fewer.
+  EXPECT_GE(s.checksum_errors + s.line_number_errors, s.corrupted_lines);
 }
 
 }  // namespace
