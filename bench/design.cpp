@@ -23,7 +23,23 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
+int run_bench(int argc, char** argv);
+
 int main(int argc, char** argv) {
+  if (argc > 1 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
+    std::cout
+        << "usage: bench/design [DESIGN.yaml [RUNS]]  (default: examples/boat-arch.yaml, 3 runs)\n";
+    return 0;
+  }
+  try {
+    return run_bench(argc, argv);
+  } catch (const std::exception& error) {
+    std::cerr << "bench/design: " << error.what() << "\n";
+    return 2;
+  }
+}
+
+int run_bench(int argc, char** argv) {
   const std::string path =
       argc > 1 ? argv[1] : std::string(ZIPFAB_SOURCE_DIR) + "/examples/boat-arch.yaml";
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
