@@ -1,6 +1,7 @@
 // `zipfab slice PART.stl`: STL to G-code and manifest, with the mesh pause when --mesh is given.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -67,9 +68,11 @@ std::string summary_text(const std::filesystem::path& gcode_path,
   }
   if (stack.mesh_pause) {
     const auto& pause = *stack.mesh_pause;
-    double resume_z = pause.after_layer + 2 < static_cast<int>(stack.layers.size())
-                          ? stack.layers[pause.after_layer + 2].z
-                          : 0;
+    // Printing resumes with the first upper layer, whatever lies between it and the pause.
+    const auto first_upper =
+        std::find_if(stack.layers.begin(), stack.layers.end(),
+                     [](const auto& layer) { return layer.region == profiles::Region::upper; });
+    const double resume_z = first_upper == stack.layers.end() ? pause.z : first_upper->z;
     out += fmt::format(
         "  pause after layer {} at Z {:.3f} ({}): lay the mesh; printing resumes at Z {:.3f}\n",
         pause.after_layer, pause.z, settings.get_string("pause_mode"), resume_z);
