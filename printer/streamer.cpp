@@ -96,6 +96,98 @@ const GcodeScan& Streamer::prepare(const std::filesystem::path& gcode, const Gco
   return scan_;
 }
 
+void Streamer::restore_pause(const ResumePoint& point) {
+  if (!path_) throw StreamError("Streamer::restore_pause without prepare()");
+  if (connected_ || source_) throw StreamError("Streamer::restore_pause after connect() or run()");
+  const PauseEvent& pause = point.pause;
+  const std::string file = path_->string();
+  if (pause.reason != PauseReason::mesh && pause.reason != PauseReason::operator_request) {
+    throw InputError(
+        fmt::format("{}: cannot continue a pause with reason '{}': only mesh and "
+                    "operator pauses leave the printer parked",
+                    file, to_string(pause.reason)));
+  }
+  // A pause() parks after every line sent was acknowledged; a marker pause after every line
+  // before the marker was.
+  const std::uint64_t resume_after =
+      pause.marker_file_line ? pause.marker_file_line : pause.last_acked_file_line;
+  if (resume_after > scan_.file_lines) {
+    throw InputError(fmt::format("{}:{}: the pause's line is past the end of the file ({} lines)",
+                                 file, resume_after, scan_.file_lines));
+  }
+  auto source = std::make_unique<GcodeSource>(*path_);
+  MotionModes modes;
+  TemperatureTracker temps;
+  std::optional<SourceCommand> last_acked;
+  std::optional<SourceCommand> next;
+  std::uint64_t commands = 0;
+  bool marker_found = false;
+  while (auto command = source->next()) {
+    if (command->file_line > resume_after) {
+      next = std::move(command);
+      break;
+    }
+    if (command->kind == LineKind::host) {
+      if (command->file_line == pause.marker_file_line) {
+        auto host = HostCommand::parse(command->text, fmt::format("{}:{}", file, resume_after));
+        marker_found = (host.word == "mesh") == (pause.reason == PauseReason::mesh);
+      }
+      continue;
+    }
+    if (command->file_line > pause.last_acked_file_line) {
+      throw InputError(fmt::format(
+          "{}:{}: the pause was recorded with line {} as the last acknowledged one, but this "
+          "command before the pause was not: the journal does not match the file",
+          file, command->file_line, pause.last_acked_file_line));
+    }
+    modes.note_command(command->text);
+    temps.note_command(command->text);
+    ++commands;
+    last_acked = std::move(command);
+  }
+  if (pause.marker_file_line && !marker_found) {
+    throw InputError(fmt::format(
+        "{}:{}: not an '@pause {}' line: the journal does not match the file", file,
+        pause.marker_file_line, pause.reason == PauseReason::mesh ? "mesh" : "operator"));
+  }
+  if (pause.last_acked_file_line &&
+      (!last_acked || last_acked->file_line != pause.last_acked_file_line)) {
+    throw InputError(
+        fmt::format("{}:{}: not a command line, but the pause recorded it as the "
+                    "last acknowledged one: the journal does not match the file",
+                    file, pause.last_acked_file_line));
+  }
+
+  pause_event_ = pause;
+  if (pause_event_.message.empty()) {
+    pause_event_.message = HostPause::message_for(pause.reason, settings_.get_string("mesh_name"));
+  }
+  pause_reason_ = pause.reason;
+  plan_ =
+      host_pause_.plan(pause.recorded, pause.reheat_c, pause.relative_xyz, pause_event_.message);
+  // The printer ran the park after the file's lines: the modes are where it left them.
+  for (const auto& command : plan_.park) {
+    modes.note_command(command);
+    temps.note_command(command);
+  }
+  modes_ = modes;
+  source_ = std::move(source);
+  lookahead_ = std::move(next);
+  source_done_ = !lookahead_;
+  restoring_ = true;
+  std::lock_guard lock(mutex_);
+  temps_ = temps;
+  job_.state = JobState::paused;
+  job_.pause_reason = pause.reason;
+  job_.message = pause_event_.message;
+  job_.last_acked_file_line = last_acked ? last_acked->file_line : 0;
+  job_.last_acked_layer = last_acked ? last_acked->layer : -1;
+  job_.last_acked_command = last_acked ? last_acked->text : std::string();
+  job_.bytes_acked = last_acked ? last_acked->end_offset : 0;
+  job_.current_layer = job_.last_acked_layer;
+  job_.commands_acked = point.commands_acked ? point.commands_acked : commands;
+}
+
 void Streamer::resume() {
   want_resume_ = true;
   link_.wake();
@@ -111,6 +203,11 @@ void Streamer::cancel() {
   link_.wake();
 }
 
+void Streamer::detach() {
+  want_detach_ = true;
+  link_.wake();
+}
+
 PrintJobState Streamer::snapshot() const {
   std::lock_guard lock(mutex_);
   return job_;
@@ -122,8 +219,10 @@ TemperatureTracker Streamer::temperatures() const {
 }
 
 void Streamer::connect() {
-  set_state(JobState::connecting);
+  // A restored pause stays paused for the observer while the link comes up.
+  if (!restoring_) set_state(JobState::connecting);
   phase_ = Phase::connecting;
+  firmware_announced_start_ = false;
   const auto deadline = Clock::now() + seconds(options_.connect_timeout_s);
   auto remaining = [&] { return std::max(Clock::duration::zero(), deadline - Clock::now()); };
 
@@ -142,7 +241,7 @@ void Streamer::connect() {
     auto reply = ReplyParser::parse(*line);
     if (reply.temperatures) temps_.update(*reply.temperatures);
     if (reply.kind == ReplyKind::temperature) continue;
-    if (reply.kind == ReplyKind::start) saw_start = true;
+    if (reply.kind == ReplyKind::start) saw_start = firmware_announced_start_ = true;
     quiet_since = Clock::now();
   }
 
@@ -165,6 +264,7 @@ void Streamer::connect() {
         numbered = true;
         break;
       }
+      if (reply.kind == ReplyKind::start) firmware_announced_start_ = true;
       if (reply.kind == ReplyKind::start || reply.kind == ReplyKind::resend ||
           (reply.kind == ReplyKind::error && reply.is_protocol_error())) {
         // Rebooted or garbled: let the replies it causes (a Resend, an ok) pass, then retry.
@@ -200,16 +300,20 @@ void Streamer::connect() {
   }
   logger()->debug("connected to {} ({}), {} window", firmware_.name(), link_.description(),
                   credit_mode_ ? "credit" : "ping-pong");
-  set_state(JobState::idle);
+  if (!restoring_) set_state(JobState::idle);
 }
 
 PrintJobState Streamer::run() {
   if (!path_) throw StreamError("Streamer::run without prepare()");
   if (!connected_) connect();
-  source_ = std::make_unique<GcodeSource>(*path_);
-  phase_ = Phase::streaming;
-  set_state(JobState::printing);
-  while (!is_final(snapshot().state)) loop_once();
+  if (restoring_) {
+    begin_verify();  // the source is already positioned after the pause
+  } else {
+    source_ = std::make_unique<GcodeSource>(*path_);
+    phase_ = Phase::streaming;
+    set_state(JobState::printing);
+  }
+  while (!is_final(snapshot().state) && !want_detach_) loop_once();
   return snapshot();
 }
 
@@ -312,9 +416,10 @@ void Streamer::pump() {
       if (auto it = host.arguments.find("z"); it != host.arguments.end()) {
         z = std::atof(it->second.c_str());
       }
+      std::uint64_t marker_line = lookahead_->file_line;
       lookahead_.reset();
-      begin_pause(host.word == "mesh" ? PauseReason::mesh : PauseReason::operator_request, layer,
-                  z);
+      begin_pause(host.word == "mesh" ? PauseReason::mesh : PauseReason::operator_request, layer, z,
+                  marker_line);
       continue;
     }
     if (!window_allows(
@@ -406,8 +511,8 @@ void Streamer::handle_line(const std::string& line) {
       if (options_.resume_when_responding) {
         stalled_ = false;
         message("the printer answers again: resuming");
-        if (phase_ == Phase::paused) {
-          set_state(JobState::paused, pause_reason_, job_.message);
+        if (phase_ == Phase::paused || restoring_) {
+          set_state(JobState::paused, pause_reason_, pause_event_.message);
         } else {
           set_state(JobState::printing);
         }
@@ -445,7 +550,9 @@ void Streamer::handle_line(const std::string& line) {
       }
       break;
     case ReplyKind::position:
-      if (reply.position && phase_ == Phase::recording) position_ = reply.position;
+      if (reply.position && (phase_ == Phase::recording || phase_ == Phase::verifying)) {
+        position_ = reply.position;
+      }
       break;
     case ReplyKind::firmware_info:
       for (const auto& [key, value] : reply.firmware) firmware_.fields[key] = value;
@@ -473,13 +580,17 @@ void Streamer::ack_front() {
   inflight_bytes_ -= std::min(inflight_bytes_, entry.bytes);
   if (entry.n && *entry.n == repeat_line_) repeats_ = 0;  // the troublesome line got through
   if (!entry.source) return;
-  std::lock_guard lock(mutex_);
-  if (entry.source->file_line <= job_.last_acked_file_line) return;  // acknowledged before
-  job_.last_acked_file_line = entry.source->file_line;
-  job_.last_acked_layer = entry.source->layer;
-  job_.last_acked_command = entry.command;
-  job_.bytes_acked = entry.source->end_offset;
-  ++job_.commands_acked;
+  std::uint64_t acked = 0;
+  {
+    std::lock_guard lock(mutex_);
+    if (entry.source->file_line <= job_.last_acked_file_line) return;  // acknowledged before
+    job_.last_acked_file_line = entry.source->file_line;
+    job_.last_acked_layer = entry.source->layer;
+    job_.last_acked_command = entry.command;
+    job_.bytes_acked = entry.source->end_offset;
+    acked = ++job_.commands_acked;
+  }
+  if (observer_) observer_->on_acked(entry.source->file_line, entry.source->layer, acked);
 }
 
 void Streamer::ack_through_number(std::int64_t n) {
@@ -708,20 +819,19 @@ void Streamer::stall(const std::string& why) {
 // ---- operator requests and phases -------------------------------------------------------------
 
 void Streamer::handle_requests() {
+  if (restoring_) {
+    // A restored pause keeps its requests until it is known to be parked (then they act on
+    // it); only a stall during the check ends at once.
+    if (stalled_ && want_resume_.exchange(false)) end_stall();
+    return;
+  }
   if (want_cancel_.exchange(false)) begin_cancel();
   if (want_pause_.exchange(false) && phase_ == Phase::streaming && !is_final(job_.state)) {
-    begin_pause(PauseReason::operator_request, job_.last_acked_layer, 0);
+    begin_pause(PauseReason::operator_request, job_.last_acked_layer, 0, 0);
   }
   if (want_resume_.exchange(false)) {
     if (stalled_) {
-      stalled_ = false;
-      probes_sent_ = 0;
-      last_heard_ = Clock::now();
-      if (phase_ == Phase::paused) {
-        set_state(JobState::paused, pause_reason_, pause_event_.message);
-      } else {
-        set_state(JobState::printing);
-      }
+      end_stall();
     } else if (phase_ == Phase::paused) {
       begin_resume();
     } else if (firmware_waits_user_ || prompt_open_) {
@@ -741,13 +851,26 @@ void Streamer::handle_requests() {
   }
 }
 
-void Streamer::begin_pause(PauseReason reason, int layer, double marker_z) {
+void Streamer::end_stall() {
+  stalled_ = false;
+  probes_sent_ = 0;
+  last_heard_ = Clock::now();
+  if (phase_ == Phase::paused || restoring_) {
+    set_state(JobState::paused, pause_reason_, pause_event_.message);
+  } else {
+    set_state(JobState::printing);
+  }
+}
+
+void Streamer::begin_pause(PauseReason reason, int layer, double marker_z,
+                           std::uint64_t marker_file_line) {
   phase_ = Phase::recording;
   pause_reason_ = reason;
   pause_event_ = PauseEvent{};
   pause_event_.reason = reason;
   pause_event_.layer = layer;
   pause_event_.marker_z = marker_z;
+  pause_event_.marker_file_line = marker_file_line;
   position_.reset();
   position_requests_ = 1;
   for (auto& command : HostPause::record_commands()) queue_.push_back(command);
@@ -783,12 +906,17 @@ void Streamer::advance_phase() {
       }
       std::string mesh_name = settings_.get_string("mesh_name");
       pause_event_.recorded = state;
+      pause_event_.reheat_c = reheat_c;
+      pause_event_.relative_xyz = modes_.relative_xyz();
       pause_event_.message = HostPause::message_for(pause_reason_, mesh_name);
       plan_ = host_pause_.plan(state, reheat_c, modes_.relative_xyz(), pause_event_.message);
       for (auto& command : plan_.park) queue_.push_back(command);
       phase_ = Phase::parking;
       return;
     }
+    case Phase::verifying:
+      verify_parked();
+      return;
     case Phase::parking:
       enter_paused();
       return;
@@ -811,6 +939,51 @@ void Streamer::advance_phase() {
     case Phase::paused:
       return;
   }
+}
+
+void Streamer::begin_verify() {
+  if (firmware_announced_start_) {
+    finish(JobState::interrupted,
+           "the printer was reset while paused (it announced a restart): the parked position is "
+           "lost");
+    return;
+  }
+  phase_ = Phase::verifying;
+  position_.reset();
+  position_requests_ = 1;
+  queue_.push_back("M114");
+}
+
+void Streamer::verify_parked() {
+  if (!position_) {
+    if (position_requests_ >= 3) {
+      finish(JobState::failed, "the printer does not report its position (M114)");
+    } else {
+      ++position_requests_;
+      queue_.push_back("M114");
+    }
+    return;
+  }
+  // Where the park sequence left the head (firmware_pause_sequence's lift).
+  const auto& options = host_pause_.options();
+  const auto& recorded = pause_event_.recorded;
+  const double park_z =
+      std::max(recorded.z, std::min(recorded.z + options.lift, options.max_height));
+  constexpr double kTolerance_mm = 0.1;
+  bool parked = std::abs(position_->x - options.park_x) <= kTolerance_mm &&
+                std::abs(position_->y - options.park_y) <= kTolerance_mm &&
+                std::abs(position_->z - park_z) <= kTolerance_mm;
+  if (!parked) {
+    finish(JobState::interrupted,
+           fmt::format("the printer was reset or moved while paused: it is at X{:.2f} Y{:.2f} "
+                       "Z{:.2f}, not at the park position X{:.2f} Y{:.2f} Z{:.2f}; the parked "
+                       "position is lost",
+                       position_->x, position_->y, position_->z, options.park_x, options.park_y,
+                       park_z));
+    return;
+  }
+  restoring_ = false;
+  enter_paused();
 }
 
 void Streamer::enter_paused() {

@@ -85,6 +85,18 @@ struct PauseEvent {
   double marker_z = 0;  // from "z=<z>"
   PauseState recorded;  // position recorded with M114 (mesh and operator pauses)
   std::uint64_t last_acked_file_line = 0;
+  // What rebuilds the resume after a host restart (Streamer::restore_pause):
+  std::uint64_t marker_file_line = 0;  // the "@pause" line; 0 for a pause() (resume after the
+                                       // last acknowledged line: nothing was in flight)
+  double reheat_c = 0;                 // the hotend target the resume waits for (0: profile's)
+  bool relative_xyz = false;           // the print was in G91
+};
+
+// A pause journalled by a host that was killed while the printer sat parked: restore_pause()
+// continues it on a new Streamer without resetting the printer.
+struct ResumePoint {
+  PauseEvent pause;                  // as on_paused reported it (mesh or operator reason)
+  std::uint64_t commands_acked = 0;  // file commands acknowledged (0: counted from the file)
 };
 
 // What the streamer tells its user (the CLI, the daemon). Called on the streamer's thread;
@@ -96,6 +108,10 @@ class StreamerObserver {
   virtual void on_paused(const PauseEvent& /*event*/) {}
   virtual void on_temperatures(const TemperatureTracker& /*temperatures*/) {}
   virtual void on_message(const std::string& /*text*/) {}
+  // Once per acknowledged line of the file, in file order (re-sends and host sequences are not
+  // reported), after snapshot() shows it.
+  virtual void on_acked(std::uint64_t /*file_line*/, int /*layer*/,
+                        std::uint64_t /*commands_acked*/) {}
 };
 
 class Streamer {
@@ -114,18 +130,35 @@ class Streamer {
   // Throws StreamError when the firmware does not answer.
   void connect();
 
-  // Streams the prepared file until the job ends (done, cancelled, failed, interrupted).
+  // After prepare(), before connect(): continues `point`'s pause, recorded by an earlier host
+  // that was killed while the printer sat parked. The file resumes after the "@pause" line (or,
+  // for a pause(), after the last acknowledged line); the modes and heater targets of every
+  // command before it are replayed without sending anything, and the job is paused again.
+  // run() then checks the printer was not reset (no "start" during connect(), M114 at the
+  // park position): else it returns interrupted at once. Otherwise the observer gets on_state
+  // and on_paused as for a pause, and resume() runs the resume sequence and the rest of the
+  // file. Throws InputError when `point` does not fit the file (naming the file and line).
+  void restore_pause(const ResumePoint& point);
+
+  // Streams the prepared file until the job ends (done, cancelled, failed, interrupted), or
+  // until detach().
   PrintJobState run();
 
   // Thread-safe requests; the streamer acts on them between lines.
   void resume();  // confirm the mesh / resume a pause / leave "not responding"
   void pause();   // manual pause: park as for the mesh
   void cancel();  // stop streaming, run the profile's cancel_gcode
+  // Host shutdown while paused: run() returns the state as it is (not final) and nothing more
+  // is sent; the printer stays parked for restore_pause() by the next host. At other times
+  // the firmware finishes what it has and the job cannot be continued.
+  void detach();
 
   PrintJobState snapshot() const;
   TemperatureTracker temperatures() const;
   const FirmwareInfo& firmware() const { return firmware_; }
   bool credit_window() const { return credit_mode_; }
+  // The firmware said "start" (booted or reset) during connect().
+  bool firmware_announced_start() const { return firmware_announced_start_; }
 
  private:
   struct SourceRef {
@@ -149,6 +182,7 @@ class Streamer {
   };
   enum class Phase {
     connecting,
+    verifying,  // restore_pause(): M114 must show the printer still parked
     streaming,
     recording,  // M400 + M114 before a pause
     parking,
@@ -173,11 +207,14 @@ class Streamer {
   void handle_action(const PrinterReply& reply);
   void check_timers(Clock::time_point now);
   void handle_requests();
+  void end_stall();
   void advance_phase();
   void finish_settle();
   void ack_front();
   void ack_through_number(std::int64_t n);
-  void begin_pause(PauseReason reason, int layer, double marker_z);
+  void begin_pause(PauseReason reason, int layer, double marker_z, std::uint64_t marker_file_line);
+  void begin_verify();
+  void verify_parked();
   void begin_resume();
   void begin_cancel();
   void enter_paused();
@@ -203,6 +240,8 @@ class Streamer {
 
   FirmwareInfo firmware_;
   bool connected_ = false;
+  bool firmware_announced_start_ = false;
+  bool restoring_ = false;  // restore_pause() until the park position is verified
   bool credit_mode_ = false;
   Phase phase_ = Phase::connecting;
 
@@ -248,6 +287,7 @@ class Streamer {
   std::atomic<bool> want_resume_{false};
   std::atomic<bool> want_pause_{false};
   std::atomic<bool> want_cancel_{false};
+  std::atomic<bool> want_detach_{false};
 };
 
 }  // namespace zipfab::printer
