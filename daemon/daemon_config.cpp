@@ -1,0 +1,324 @@
+#include "daemon/daemon_config.hpp"
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string_view>
+
+#include "profiles/input_error.hpp"
+
+namespace zipfab::daemon {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Edit distance, to suggest the key that was meant (as the profile loader does).
+std::size_t distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string suggestion(std::string_view key, const std::vector<std::string_view>& known) {
+  std::string_view best;
+  std::size_t best_distance = 4;
+  for (auto name : known) {
+    auto d = distance(key, name);
+    if (d < best_distance) best_distance = d, best = name;
+  }
+  return best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
+}
+
+bool looks_like_path(const std::string& value) {
+  return value.find('/') != std::string::npos || value.ends_with(".yaml") ||
+         value.ends_with(".yml");
+}
+
+class Parser {
+ public:
+  Parser(std::string source_name, fs::path base_dir)
+      : source_(std::move(source_name)), base_dir_(std::move(base_dir)) {}
+
+  DaemonConfig parse(const std::string& text) {
+    YAML::Node root;
+    try {
+      root = YAML::Load(text);
+    } catch (const YAML::Exception& failure) {
+      throw InputError(
+          fmt::format("{}:{}: not valid YAML: {}", source_, failure.mark.line + 1, failure.msg));
+    }
+    DaemonConfig config;
+    if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+    if (!root.IsMap())
+      throw InputError(fmt::format("{}:{}: the configuration must be a mapping of key: value",
+                                   source_, line(root)));
+    auto keys = check_keys(root, "", {"state_dir", "socket", "group", "log_level", "printers"});
+    if (auto node = keys.find("state_dir"); node != keys.end())
+      config.state_dir = path_value(node->second, "state_dir");
+    if (auto node = keys.find("socket"); node != keys.end())
+      config.socket_path = path_value(node->second, "socket");
+    if (auto node = keys.find("group"); node != keys.end())
+      config.group = string_value(node->second, "group");
+    if (auto node = keys.find("log_level"); node != keys.end()) {
+      config.log_level = string_value(node->second, "log_level");
+      static const std::vector<std::string_view> levels{"trace", "debug",    "info", "warn",
+                                                        "error", "critical", "off"};
+      if (std::find(levels.begin(), levels.end(), config.log_level) == levels.end())
+        throw error(node->second, "log_level",
+                    fmt::format("'{}' is not one of trace, debug, info, warn, error, critical, off",
+                                config.log_level));
+    }
+    auto printers = keys.find("printers");
+    if (printers == keys.end() || (printers->second.IsSequence() && printers->second.size() == 0) ||
+        printers->second.IsNull())
+      throw error(printers == keys.end() ? root : printers->second, "printers",
+                  "no printers listed; at least one is needed");
+    if (!printers->second.IsSequence())
+      throw error(printers->second, "printers", "expected a list of printers");
+    std::size_t index = 0;
+    for (const auto& item : printers->second) {
+      PrinterConfig printer = parse_printer(item, fmt::format("printers[{}]", index++));
+      for (std::size_t other = 0; other < config.printers.size(); ++other)
+        if (config.printers[other].name == printer.name)
+          throw error(item["name"], fmt::format("printers[{}].name", index - 1),
+                      fmt::format("'{}' is already the name of printers[{}] (line {})",
+                                  printer.name, other, config.printers[other].line_in_file));
+      config.printers.push_back(std::move(printer));
+    }
+    return config;
+  }
+
+ private:
+  std::string source_;
+  fs::path base_dir_;
+
+  // A value left empty ("port:") has no position of its own: its key's line is meant.
+  std::vector<std::pair<YAML::Node, int>> empty_value_lines_;
+
+  int line(const YAML::Node& node) const {
+    if (node.IsNull())
+      for (const auto& [value, key_line] : empty_value_lines_)
+        if (value.is(node)) return key_line;
+    return std::max(1, node.Mark().line + 1);  // an empty document has no position
+  }
+
+  InputError error(const YAML::Node& node, const std::string& key, const std::string& what) const {
+    return InputError(fmt::format("{}:{}: key '{}': {}", source_, line(node), key, what));
+  }
+
+  // The mapping's entries by key; throws for unknown or repeated keys.
+  std::map<std::string, YAML::Node> check_keys(const YAML::Node& map, const std::string& prefix,
+                                               const std::vector<std::string_view>& known) {
+    std::map<std::string, YAML::Node> entries;
+    for (const auto& item : map) {
+      const std::string key = item.first.Scalar();
+      const std::string full = prefix.empty() ? key : prefix + "." + key;
+      if (std::find(known.begin(), known.end(), key) == known.end())
+        throw error(item.first, full, "unknown key" + suggestion(key, known));
+      if (auto seen = entries.find(key); seen != entries.end())
+        throw error(item.first, full,
+                    fmt::format("given twice (first at line {})", line(seen->second)));
+      if (item.second.IsNull()) empty_value_lines_.emplace_back(item.second, line(item.first));
+      entries.emplace(key, item.second);
+    }
+    return entries;
+  }
+
+  std::string string_value(const YAML::Node& node, const std::string& key) const {
+    if (!node.IsScalar()) throw error(node, key, "expected a text value");
+    return node.Scalar();
+  }
+
+  fs::path path_value(const YAML::Node& node, const std::string& key) const {
+    const std::string text = string_value(node, key);
+    if (text.empty()) throw error(node, key, "must not be empty");
+    return resolve(text);
+  }
+
+  // Relative paths are relative to the configuration file's directory, not to the daemon's
+  // working directory (which systemd sets to /).
+  std::string resolve(const std::string& text) const {
+    fs::path path(text);
+    return path.is_absolute() ? text : (base_dir_ / path).lexically_normal().string();
+  }
+
+  double number_value(const YAML::Node& node, const std::string& key) const {
+    double value = 0;
+    if (!node.IsScalar() || !YAML::convert<double>::decode(node, value))
+      throw error(node, key, fmt::format("expected a number, got '{}'", describe(node)));
+    return value;
+  }
+
+  double non_negative(const YAML::Node& node, const std::string& key) const {
+    double value = number_value(node, key);
+    if (value < 0)
+      throw error(node, key, fmt::format("must not be negative (is {})", node.Scalar()));
+    return value;
+  }
+
+  std::uint64_t count_value(const YAML::Node& node, const std::string& key) const {
+    std::uint64_t value = 0;
+    if (!node.IsScalar() || node.Scalar().starts_with("-") ||
+        !YAML::convert<std::uint64_t>::decode(node, value))
+      throw error(node, key,
+                  fmt::format("expected a whole number of at least 0, got '{}'", describe(node)));
+    return value;
+  }
+
+  bool bool_value(const YAML::Node& node, const std::string& key) const {
+    bool value = false;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
+      throw error(node, key, fmt::format("expected true or false, got '{}'", describe(node)));
+    return value;
+  }
+
+  static std::string describe(const YAML::Node& node) {
+    if (node.IsScalar()) return node.Scalar();
+    if (node.IsSequence()) return "a list";
+    if (node.IsMap()) return "a mapping";
+    return "nothing";
+  }
+
+  PrinterConfig parse_printer(const YAML::Node& node, const std::string& prefix) {
+    PrinterConfig printer;
+    printer.line_in_file = line(node);
+    if (!node.IsMap())
+      throw error(node, prefix, "expected a mapping with name, port, profile and material");
+    auto keys = check_keys(node, prefix,
+                           {"name", "port", "profile", "material", "mesh", "window", "set", "sim"});
+    const auto key = [&](const char* name) { return prefix + "." + name; };
+    for (const char* required : {"name", "port", "profile", "material"})
+      if (!keys.contains(required)) throw error(node, key(required), "required, but missing");
+
+    printer.name = string_value(keys["name"], key("name"));
+    if (printer.name.empty() || !std::all_of(printer.name.begin(), printer.name.end(), [](char c) {
+          return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_';
+        }))
+      throw error(
+          keys["name"], key("name"),
+          fmt::format("'{}' is not a printer name (a-z, 0-9, '-' and '_' only)", printer.name));
+
+    printer.port = string_value(keys["port"], key("port"));
+    const bool usb = printer.port.starts_with("usb:") && printer.port.size() > 4;
+    if (printer.port != "sim" && !usb && !printer.port.starts_with("/"))
+      throw error(keys["port"], key("port"),
+                  fmt::format("'{}' is not a device path (/dev/...), usb:<serial number> or sim",
+                              printer.port));
+
+    for (auto [name, into] :
+         {std::pair{"profile", &printer.profile}, std::pair{"material", &printer.material}}) {
+      *into = string_value(keys[name], key(name));
+      if (into->empty()) throw error(keys[name], key(name), "must not be empty");
+      if (looks_like_path(*into)) *into = resolve(*into);
+    }
+    if (keys.contains("mesh")) {
+      printer.mesh = keys["mesh"].IsNull() ? "" : string_value(keys["mesh"], key("mesh"));
+      if (looks_like_path(printer.mesh)) printer.mesh = resolve(printer.mesh);
+    }
+    if (keys.contains("window")) {
+      printer.window = string_value(keys["window"], key("window"));
+      if (printer.window != "auto" && printer.window != "ping-pong" && printer.window != "credit")
+        throw error(keys["window"], key("window"),
+                    fmt::format("'{}' is not auto, ping-pong or credit", printer.window));
+    }
+    if (keys.contains("set")) {
+      const YAML::Node& list = keys["set"];
+      if (!list.IsSequence() && !list.IsNull())
+        throw error(list, key("set"), "expected a list of key=value");
+      std::size_t index = 0;
+      for (const auto& item : list) {
+        const std::string item_key = fmt::format("{}.set[{}]", prefix, index++);
+        std::string text = string_value(item, item_key);
+        if (text.find('=') == std::string::npos || text.starts_with("="))
+          throw error(item, item_key, fmt::format("'{}' is not key=value", text));
+        printer.overrides.push_back(std::move(text));
+      }
+    }
+    if (keys.contains("sim")) {
+      const YAML::Node& sim = keys["sim"];
+      if (printer.port != "sim")
+        throw error(sim, key("sim"),
+                    fmt::format("a sim block needs port: sim (port is '{}')", printer.port));
+      if (!sim.IsMap() && !sim.IsNull()) throw error(sim, key("sim"), "expected a mapping");
+      if (sim.IsMap()) parse_sim(sim, key("sim"), printer.sim);
+    }
+    return printer;
+  }
+
+  void parse_sim(const YAML::Node& node, const std::string& prefix, SimConfig& sim) {
+    auto keys = check_keys(node, prefix,
+                           {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "seed",
+                            "baud", "program"});
+    const auto key = [&](const char* name) { return prefix + "." + name; };
+    if (keys.contains("time_scale"))
+      sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
+    if (keys.contains("heat_time_scale"))
+      sim.heat_time_scale = non_negative(keys["heat_time_scale"], key("heat_time_scale"));
+    if (keys.contains("advanced_ok"))
+      sim.advanced_ok = bool_value(keys["advanced_ok"], key("advanced_ok"));
+    if (keys.contains("corrupt_rate")) {
+      sim.corrupt_rate = non_negative(keys["corrupt_rate"], key("corrupt_rate"));
+      if (sim.corrupt_rate > 1)
+        throw error(keys["corrupt_rate"], key("corrupt_rate"),
+                    fmt::format("must be between 0 and 1 (is {})", keys["corrupt_rate"].Scalar()));
+    }
+    if (keys.contains("seed")) sim.seed = count_value(keys["seed"], key("seed"));
+    if (keys.contains("baud")) {
+      const std::uint64_t baud = count_value(keys["baud"], key("baud"));
+      if (baud > 100'000'000)
+        throw error(keys["baud"], key("baud"), fmt::format("{} is not a baud rate", baud));
+      sim.baud = static_cast<long>(baud);
+    }
+    if (keys.contains("program")) {
+      sim.program = keys["program"].IsNull() ? "" : string_value(keys["program"], key("program"));
+      if (sim.program.find('/') != std::string::npos) sim.program = resolve(sim.program);
+    }
+  }
+};
+
+}  // namespace
+
+DaemonConfig DaemonConfig::parse(const std::string& yaml_text, const std::string& source_name) {
+  // Relative paths in the text are relative to source_name's directory (the working directory
+  // when source_name is not a path).
+  const fs::path base =
+      source_name.empty() ? fs::current_path() : fs::absolute(fs::path(source_name)).parent_path();
+  return Parser(source_name.empty() ? "<config>" : source_name, base).parse(yaml_text);
+}
+
+DaemonConfig DaemonConfig::load(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw InputError(
+        fmt::format("{}: cannot read the file: {}", path.string(), std::strerror(errno)));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw InputError(fmt::format("{}: cannot read the file", path.string()));
+  DaemonConfig config = parse(text.str(), path.string());
+  config.source = path;
+  return config;
+}
+
+const PrinterConfig* DaemonConfig::printer(const std::string& name) const {
+  for (const auto& item : printers)
+    if (item.name == name) return &item;
+  return nullptr;
+}
+
+}  // namespace zipfab::daemon

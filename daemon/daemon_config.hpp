@@ -1,0 +1,53 @@
+// DaemonConfig: /etc/zipfab/zipfabd.yaml (or --config): printers, state directory, socket, group.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace zipfab::daemon {
+
+// A simulated printer the daemon runs itself (port: sim): a zipfab-sim process on a pty.
+struct SimConfig {
+  double time_scale = 0.05;       // real s per simulated s of motion
+  double heat_time_scale = 0.05;  // real s per simulated s of heating
+  bool advanced_ok = false;
+  double corrupt_rate = 0;
+  std::uint64_t seed = 1;
+  long baud = 0;        // 0: no byte delay
+  std::string program;  // zipfab-sim; "" = beside the zipfabd executable, then PATH
+};
+
+struct PrinterConfig {
+  std::string name;  // [a-z0-9-_]+
+  // A device path (/dev/ttyACM0, /dev/serial/by-id/...), "usb:<serial number>" (looked up with
+  // libserialport at each connect), or "sim".
+  std::string port;
+  std::string profile;                 // printer profile name or YAML file (required)
+  std::string material;                // default material profile (required)
+  std::string mesh;                    // default mesh profile for STL jobs ("" = none)
+  std::vector<std::string> overrides;  // key=value settings
+  std::string window = "auto";         // auto | ping-pong | credit
+  SimConfig sim;                       // when port is "sim"
+  int line_in_file = 0;
+};
+
+struct DaemonConfig {
+  std::filesystem::path source;  // the file read ("" for text)
+  std::vector<PrinterConfig> printers;
+  std::filesystem::path state_dir = "/var/lib/zipfab";
+  std::filesystem::path socket_path = "/run/zipfab/zipfabd.sock";
+  std::string group = "zipfab";  // "" = the daemon's own group, no chown
+  std::string log_level = "info";
+
+  // Throws zipfab::InputError "FILE:LINE: key 'x': ..." (unknown keys, missing keys, bad values,
+  // duplicate printer names, unknown profiles are checked by the daemon at start).
+  static DaemonConfig load(const std::filesystem::path& path);
+  static DaemonConfig parse(const std::string& yaml_text, const std::string& source_name);
+
+  const PrinterConfig* printer(const std::string& name) const;  // nullptr if none
+};
+
+}  // namespace zipfab::daemon
