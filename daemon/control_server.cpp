@@ -1,0 +1,517 @@
+#include "daemon/control_server.hpp"
+
+#include <grp.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+#include <array>
+#include <boost/asio/local/stream_protocol.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <boost/asio/write.hpp>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include "daemon/rpc_error.hpp"
+
+namespace zipfab::daemon {
+
+namespace {
+
+using boost::asio::local::stream_protocol;
+using Json = nlohmann::json;
+
+std::string group_name(gid_t group) {
+  std::vector<char> buffer(16384);
+  struct group entry {};
+  struct group* found = nullptr;
+  if (getgrgid_r(group, &entry, buffer.data(), buffer.size(), &found) == 0 && found != nullptr) {
+    return found->gr_name;
+  }
+  return "gid " + std::to_string(group);
+}
+
+// Replies may carry strings from files (names, messages); never let bad UTF-8 throw here.
+std::string dump(const Json& value) {
+  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// The envelope is written by hand to keep the field order of the protocol document
+// (nlohmann::json sorts keys): {"jsonrpc":"2.0","id":..,"result"|"error":..}.
+std::string reply_line(const Json& id, const char* kind, const Json& body) {
+  return "{\"jsonrpc\":\"2.0\",\"id\":" + dump(id) + ",\"" + kind + "\":" + dump(body) + "}\n";
+}
+
+std::string error_line(const Json& id, int code, const std::string& message,
+                       const Json& data = nullptr) {
+  return reply_line(id, "error", RpcError(code, message, data).to_json());
+}
+
+// Nesting depth of a JSON text (brackets outside strings). Requests nested deeper are refused
+// before parsing: copying or dumping a json value recurses once per level.
+std::size_t nesting_depth(const std::string& text) {
+  std::size_t depth = 0;
+  std::size_t deepest = 0;
+  bool in_string = false;
+  bool escaped = false;
+  for (char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+constexpr std::size_t kMaxNestingDepth = 64;
+
+// True when a live process accepts connections on the Unix socket at `path`.
+bool someone_listens(const std::filesystem::path& path) {
+  int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (fd < 0) return false;
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, path.c_str(), sizeof(address.sun_path) - 1);
+  int rc = connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address));
+  int error = errno;
+  close(fd);
+  // EAGAIN: the listener's backlog is full, but it is alive.
+  return rc == 0 || error == EAGAIN || error == EINPROGRESS;
+}
+
+}  // namespace
+
+struct ControlServer::Impl {
+  struct Connection {
+    explicit Connection(stream_protocol::socket s) : socket(std::move(s)) {}
+    stream_protocol::socket socket;
+    std::uint64_t id = 0;
+    PeerCredentials peer;
+    std::array<char, 65536> read_buffer{};
+    std::string input;
+    std::size_t scanned = 0;  // bytes of `input` known to hold no '\n'
+    std::deque<std::string> queue;
+    std::string writing;  // the one write in flight
+    std::size_t queued_bytes = 0;
+    bool closed = false;
+    bool close_after_write = false;
+    bool subscribed = false;
+    std::optional<long long> job_filter;
+  };
+  using ConnectionPtr = std::shared_ptr<Connection>;
+
+  Impl(boost::asio::io_context& io_context, ControlServerOptions server_options, Handler h)
+      : io(io_context),
+        options(std::move(server_options)),
+        handler(std::move(h)),
+        acceptor(io_context),
+        retry_timer(io_context) {}
+
+  boost::asio::io_context& io;
+  ControlServerOptions options;
+  Handler handler;
+  stream_protocol::acceptor acceptor;
+  boost::asio::steady_timer retry_timer;
+  std::map<std::uint64_t, ConnectionPtr> connections;
+  std::uint64_t next_client_id = 1;
+  bool listening = false;
+  dev_t socket_dev = 0;
+  ino_t socket_ino = 0;
+  // Completion handlers that outlive the server check this before touching it.
+  std::shared_ptr<char> alive = std::make_shared<char>();
+
+  void start();
+  void stop();
+  void accept();
+  void on_accept(stream_protocol::socket socket);
+  void read(const ConnectionPtr& connection);
+  void on_read(const ConnectionPtr& connection, std::size_t bytes);
+  void handle_line(const ConnectionPtr& connection, const std::string& line);
+  Json subscribe(const ConnectionPtr& connection, const Json& params);
+  bool send(const ConnectionPtr& connection, std::string line);
+  void write(const ConnectionPtr& connection);
+  void drop(const ConnectionPtr& connection);
+};
+
+void ControlServer::Impl::start() {
+  if (listening) return;
+  const std::string path = options.socket_path.string();
+  if (path.size() >= sizeof(sockaddr_un::sun_path)) {
+    throw std::runtime_error("control socket path " + path + " is too long (at most " +
+                             std::to_string(sizeof(sockaddr_un::sun_path) - 1) + " bytes)");
+  }
+  struct stat existing {};
+  if (lstat(path.c_str(), &existing) == 0) {
+    if (!S_ISSOCK(existing.st_mode)) {
+      throw std::runtime_error("cannot listen on " + path + ": it exists and is not a socket");
+    }
+    if (someone_listens(options.socket_path)) {
+      throw std::runtime_error("another zipfabd is listening on " + path);
+    }
+    if (unlink(path.c_str()) != 0 && errno != ENOENT) {
+      throw std::runtime_error("cannot remove the stale socket " + path + ": " +
+                               std::strerror(errno));
+    }
+  }
+
+  boost::system::error_code ec;
+  acceptor.open(stream_protocol(), ec);
+  if (!ec) acceptor.bind(stream_protocol::endpoint(path), ec);
+  if (ec) {
+    acceptor.close();
+    throw std::runtime_error("cannot listen on " + path + ": " + ec.message());
+  }
+  auto fail = [&](const std::string& what) {
+    int error = errno;
+    acceptor.close();
+    unlink(path.c_str());
+    throw std::runtime_error("cannot " + what + " " + path + ": " + std::strerror(error));
+  };
+  // Mode and group are set before listen(): until then connect() is refused, so nobody gets in
+  // through the umask's mode.
+  if (chmod(path.c_str(), options.mode) != 0) fail("chmod");
+  if (options.group && chown(path.c_str(), static_cast<uid_t>(-1), *options.group) != 0) {
+    fail("chown (group " + std::to_string(*options.group) + ")");
+  }
+  struct stat ours {};
+  if (lstat(path.c_str(), &ours) != 0) fail("stat");
+  socket_dev = ours.st_dev;
+  socket_ino = ours.st_ino;
+  acceptor.listen(stream_protocol::acceptor::max_listen_connections, ec);
+  if (ec) {
+    acceptor.close();
+    unlink(path.c_str());
+    throw std::runtime_error("cannot listen on " + path + ": " + ec.message());
+  }
+  listening = true;
+  accept();
+}
+
+void ControlServer::Impl::stop() {
+  if (listening) {
+    listening = false;
+    boost::system::error_code ignored;
+    acceptor.close(ignored);
+    retry_timer.cancel();
+    // Remove the file only if it is still ours.
+    struct stat now {};
+    if (lstat(options.socket_path.c_str(), &now) == 0 && now.st_dev == socket_dev &&
+        now.st_ino == socket_ino) {
+      unlink(options.socket_path.c_str());
+    }
+  }
+  auto all = std::move(connections);
+  connections.clear();
+  for (auto& [id, connection] : all) {
+    connection->closed = true;
+    boost::system::error_code ignored;
+    connection->socket.close(ignored);
+  }
+}
+
+void ControlServer::Impl::accept() {
+  std::weak_ptr<char> token = alive;
+  acceptor.async_accept([this, token](boost::system::error_code ec, stream_protocol::socket s) {
+    if (token.expired() || !listening) return;
+    if (ec) {
+      if (ec == boost::asio::error::operation_aborted) return;
+      // EMFILE and friends: wait a little instead of spinning.
+      spdlog::warn("control socket {}: accept failed: {}", options.socket_path.string(),
+                   ec.message());
+      retry_timer.expires_after(std::chrono::milliseconds(100));
+      retry_timer.async_wait([this, token](boost::system::error_code timer_ec) {
+        if (token.expired() || timer_ec || !listening) return;
+        accept();
+      });
+      return;
+    }
+    on_accept(std::move(s));
+    accept();
+  });
+}
+
+void ControlServer::Impl::on_accept(stream_protocol::socket socket) {
+  auto connection = std::make_shared<Connection>(std::move(socket));
+  try {
+    connection->peer = PeerCredentials::of_socket(connection->socket.native_handle());
+  } catch (const std::exception& e) {
+    spdlog::warn("control socket: {}; closing the connection", e.what());
+    return;
+  }
+  connection->id = next_client_id++;
+  connections.emplace(connection->id, connection);
+  if (options.group && !connection->peer.allowed(*options.group)) {
+    spdlog::warn("control socket: refused pid {} uid {} ({}): not in group {}",
+                 connection->peer.pid, connection->peer.uid, connection->peer.user,
+                 group_name(*options.group));
+    connection->close_after_write = true;
+    send(connection,
+         error_line(nullptr, rpc_code::permission_denied,
+                    "permission denied: uid " + std::to_string(connection->peer.uid) + " (" +
+                        connection->peer.user + ") is not in group " + group_name(*options.group)));
+    return;
+  }
+  read(connection);
+}
+
+void ControlServer::Impl::read(const ConnectionPtr& connection) {
+  std::weak_ptr<char> token = alive;
+  connection->socket.async_read_some(
+      boost::asio::buffer(connection->read_buffer),
+      [this, token, connection](boost::system::error_code ec, std::size_t bytes) {
+        if (token.expired() || connection->closed) return;
+        if (ec) {
+          // EOF after a complete request (e.g. `printf ... | socat`): finish the replies first.
+          if (ec == boost::asio::error::eof &&
+              (!connection->writing.empty() || !connection->queue.empty())) {
+            connection->close_after_write = true;
+            return;
+          }
+          drop(connection);
+          return;
+        }
+        on_read(connection, bytes);
+      });
+}
+
+void ControlServer::Impl::on_read(const ConnectionPtr& connection, std::size_t bytes) {
+  connection->input.append(connection->read_buffer.data(), bytes);
+  std::size_t begin = 0;
+  const std::string too_large = "request too large: more than " +
+                                std::to_string(options.max_line_bytes) + " bytes without a newline";
+  while (!connection->closed && !connection->close_after_write) {
+    std::size_t newline = connection->input.find('\n', std::max(begin, connection->scanned));
+    if (newline == std::string::npos) break;
+    std::size_t length = newline - begin;
+    if (length > 0 && connection->input[newline - 1] == '\r') --length;
+    if (length > options.max_line_bytes) {
+      connection->close_after_write = true;
+      send(connection, error_line(nullptr, rpc_code::request_too_large, too_large));
+      return;
+    }
+    std::string line = connection->input.substr(begin, length);
+    begin = newline + 1;
+    connection->scanned = begin;
+    if (!line.empty()) handle_line(connection, line);
+  }
+  if (connection->closed || connection->close_after_write) return;
+  connection->input.erase(0, begin);
+  connection->scanned = connection->input.size();
+  if (connection->input.size() > options.max_line_bytes) {
+    connection->close_after_write = true;
+    send(connection, error_line(nullptr, rpc_code::request_too_large, too_large));
+    return;
+  }
+  read(connection);
+}
+
+void ControlServer::Impl::handle_line(const ConnectionPtr& connection, const std::string& line) {
+  if (nesting_depth(line) > kMaxNestingDepth) {
+    send(connection, error_line(nullptr, rpc_code::parse_error,
+                                "parse error: JSON nested deeper than " +
+                                    std::to_string(kMaxNestingDepth) + " levels"));
+    return;
+  }
+  Json request;
+  try {
+    request = Json::parse(line);
+  } catch (const Json::parse_error& e) {
+    // Drop nlohmann's "[json.exception.parse_error.101] " prefix.
+    std::string message = e.what();
+    if (auto end = message.find("] ");
+        message.rfind("[json.exception", 0) == 0 && end != std::string::npos) {
+      message.erase(0, end + 2);
+    }
+    send(connection, error_line(nullptr, rpc_code::parse_error, message));
+    return;
+  }
+  if (!request.is_object()) {
+    send(connection,
+         error_line(nullptr, rpc_code::invalid_request, "invalid request: not a JSON object"));
+    return;
+  }
+  const bool is_notification = !request.contains("id");
+  Json id = nullptr;
+  if (!is_notification) {
+    const Json& given = request["id"];
+    if (!given.is_number() && !given.is_string() && !given.is_null()) {
+      send(connection, error_line(nullptr, rpc_code::invalid_request,
+                                  "invalid request: id must be a number, a string or null"));
+      return;
+    }
+    id = given;
+  }
+  auto jsonrpc = request.find("jsonrpc");
+  if (jsonrpc == request.end() || *jsonrpc != "2.0") {
+    send(connection,
+         error_line(id, rpc_code::invalid_request, "invalid request: \"jsonrpc\" must be \"2.0\""));
+    return;
+  }
+  auto method = request.find("method");
+  if (method == request.end() || !method->is_string()) {
+    send(connection,
+         error_line(id, rpc_code::invalid_request, "invalid request: \"method\" must be a string"));
+    return;
+  }
+  Json params = Json::object();
+  if (auto given = request.find("params"); given != request.end() && !given->is_null()) {
+    if (!given->is_object()) {
+      if (!is_notification) {
+        send(connection, error_line(id, rpc_code::invalid_params, "params must be an object"));
+      }
+      return;
+    }
+    params = std::move(*given);
+  }
+
+  Json body;
+  const char* kind = "result";
+  try {
+    const std::string& name = method->get_ref<const std::string&>();
+    if (name == "events.subscribe") {
+      body = subscribe(connection, params);
+    } else {
+      RpcCall call{name, std::move(params), connection->peer, connection->id};
+      body = handler(call);
+    }
+  } catch (const RpcError& e) {
+    kind = "error";
+    body = e.to_json();
+  } catch (const std::exception& e) {
+    kind = "error";
+    body = RpcError(rpc_code::internal_error, std::string("internal error: ") + e.what()).to_json();
+  } catch (...) {
+    kind = "error";
+    body = RpcError(rpc_code::internal_error, "internal error").to_json();
+  }
+  // The handler may have stopped the server or dropped this client.
+  if (is_notification || connection->closed) return;
+  send(connection, reply_line(id, kind, body));
+}
+
+Json ControlServer::Impl::subscribe(const ConnectionPtr& connection, const Json& params) {
+  std::optional<long long> job;
+  if (auto given = params.find("job"); given != params.end() && !given->is_null()) {
+    if (!given->is_number_integer()) {
+      throw RpcError(rpc_code::invalid_params, "job must be an integer job id");
+    }
+    job = given->get<long long>();
+  }
+  connection->subscribed = true;
+  connection->job_filter = job;
+  return {{"subscribed", true}};
+}
+
+// Queues a line; false (and the client dropped) when it is too far behind.
+bool ControlServer::Impl::send(const ConnectionPtr& connection, std::string line) {
+  if (connection->closed) return false;
+  connection->queued_bytes += line.size();
+  if (connection->queued_bytes > options.max_queued_bytes) {
+    spdlog::warn("control socket: dropping client {} (pid {}): more than {} bytes unread",
+                 connection->id, connection->peer.pid, options.max_queued_bytes);
+    drop(connection);
+    return false;
+  }
+  connection->queue.push_back(std::move(line));
+  if (connection->writing.empty()) write(connection);
+  return true;
+}
+
+void ControlServer::Impl::write(const ConnectionPtr& connection) {
+  // Everything queued goes out in one write: a burst of notifications costs one syscall.
+  connection->writing.clear();
+  for (auto& line : connection->queue) connection->writing += line;
+  connection->queue.clear();
+  std::weak_ptr<char> token = alive;
+  boost::asio::async_write(connection->socket, boost::asio::buffer(connection->writing),
+                           [this, token, connection](boost::system::error_code ec, std::size_t) {
+                             if (token.expired() || connection->closed) return;
+                             if (ec) {
+                               drop(connection);
+                               return;
+                             }
+                             connection->queued_bytes -= connection->writing.size();
+                             connection->writing.clear();
+                             if (!connection->queue.empty()) {
+                               write(connection);
+                             } else if (connection->close_after_write) {
+                               boost::system::error_code ignored;
+                               connection->socket.shutdown(stream_protocol::socket::shutdown_send,
+                                                           ignored);
+                               drop(connection);
+                             }
+                           });
+}
+
+void ControlServer::Impl::drop(const ConnectionPtr& connection) {
+  if (connection->closed) return;
+  connection->closed = true;
+  boost::system::error_code ignored;
+  connection->socket.close(ignored);
+  connections.erase(connection->id);
+}
+
+ControlServer::ControlServer(boost::asio::io_context& io, ControlServerOptions options,
+                             Handler handler)
+    : impl_(std::make_unique<Impl>(io, std::move(options), std::move(handler))) {}
+
+ControlServer::~ControlServer() {
+  stop();
+}
+
+void ControlServer::start() {
+  impl_->start();
+}
+
+void ControlServer::stop() {
+  impl_->stop();
+}
+
+void ControlServer::notify(const std::string& method, const nlohmann::json& params) {
+  const std::string line =
+      "{\"jsonrpc\":\"2.0\",\"method\":" + dump(method) + ",\"params\":" + dump(params) + "}\n";
+  const bool for_every_job = method == "notify.status";
+  std::optional<long long> job;
+  if (auto given = params.find("job"); given != params.end() && given->is_number_integer()) {
+    job = given->get<long long>();
+  }
+  std::vector<Impl::ConnectionPtr> targets;
+  for (auto& [id, connection] : impl_->connections) {
+    if (!connection->subscribed) continue;
+    if (!for_every_job && connection->job_filter && connection->job_filter != job) continue;
+    targets.push_back(connection);
+  }
+  // send() may drop a client (erasing it from the map), so iterate over a copy.
+  for (auto& connection : targets) impl_->send(connection, line);
+}
+
+std::size_t ControlServer::client_count() const {
+  return impl_->connections.size();
+}
+
+std::size_t ControlServer::subscriber_count() const {
+  std::size_t count = 0;
+  for (auto& [id, connection] : impl_->connections) count += connection->subscribed ? 1 : 0;
+  return count;
+}
+
+}  // namespace zipfab::daemon

@@ -1,0 +1,635 @@
+// ControlServer over real Unix sockets: framing, JSON-RPC errors, subscribers, file mode/group,
+// peer credentials and refusal of peers outside the group.
+#include "daemon/control_server.hpp"
+
+#include <grp.h>
+#include <pwd.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <atomic>
+#include <boost/asio/executor_work_guard.hpp>
+#include <boost/asio/post.hpp>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <stdexcept>
+#include <thread>
+
+#include "daemon/control_client.hpp"
+#include "daemon/rpc_error.hpp"
+
+namespace zipfab::daemon {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+constexpr auto kTimeout = 30s;
+
+std::filesystem::path make_temp_dir() {
+  std::string pattern = (std::filesystem::temp_directory_path() / "zipfab-ctl-XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
+  return pattern;
+}
+
+// A raw POSIX client, for peers ControlClient would not be (tiny receive buffer, half requests).
+int raw_connect(const std::filesystem::path& path, int receive_buffer_bytes = 0) {
+  int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::runtime_error("socket failed");
+  if (receive_buffer_bytes > 0) {
+    setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer_bytes, sizeof(receive_buffer_bytes));
+  }
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::strncpy(address.sun_path, path.c_str(), sizeof(address.sun_path) - 1);
+  if (connect(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)) != 0) {
+    close(fd);
+    throw std::runtime_error(std::string("connect failed: ") + std::strerror(errno));
+  }
+  return fd;
+}
+
+void raw_send(int fd, const std::string& bytes) {
+  ASSERT_EQ(send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL), static_cast<ssize_t>(bytes.size()));
+}
+
+std::string raw_read_line(int fd) {
+  std::string line;
+  char c = 0;
+  while (recv(fd, &c, 1, 0) == 1 && c != '\n') line += c;
+  return line;
+}
+
+std::string request(const json& id, const std::string& method,
+                    const json& params = json::object()) {
+  return json{{"jsonrpc", "2.0"}, {"id", id}, {"method", method}, {"params", params}}.dump() + "\n";
+}
+
+class ControlServerTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = make_temp_dir();
+    socket_path_ = dir_ / "zipfabd.sock";
+  }
+
+  void TearDown() override {
+    stop_server();
+    std::filesystem::remove_all(dir_);
+  }
+
+  ControlServerOptions options() const {
+    ControlServerOptions result;
+    result.socket_path = socket_path_;
+    return result;
+  }
+
+  json handle(const RpcCall& call) {
+    ++calls_;
+    if (call.method == "echo") return call.params;
+    if (call.method == "fail") throw RpcError(rpc_code::wrong_state, "wrong state");
+    if (call.method == "boom") throw std::runtime_error("boom");
+    if (call.method == "whoami") {
+      json peer = call.peer.to_json();
+      peer["client_id"] = call.client_id;
+      return peer;
+    }
+    throw RpcError(rpc_code::method_not_found, "unknown method " + call.method);
+  }
+
+  void start_server(ControlServerOptions server_options) {
+    server_ = std::make_unique<ControlServer>(io_, std::move(server_options),
+                                              [this](const RpcCall& call) { return handle(call); });
+    server_->start();
+    thread_ = std::thread([this] { io_.run(); });
+  }
+  void start_server() { start_server(options()); }
+
+  // Runs `f` on the server's thread and waits for it.
+  template <typename F>
+  auto on_io(F f) {
+    std::packaged_task<decltype(f())()> task(std::move(f));
+    auto result = task.get_future();
+    boost::asio::post(io_, [&task] { task(); });
+    return result.get();
+  }
+
+  void stop_server() {
+    if (!server_) return;
+    on_io([this] { server_->stop(); });
+    work_.reset();
+    io_.stop();
+    thread_.join();
+    server_.reset();
+  }
+
+  // Waits (generously) until `condition` holds on the server's thread.
+  template <typename F>
+  bool eventually(F condition) {
+    auto deadline = std::chrono::steady_clock::now() + kTimeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (on_io(condition)) return true;
+      std::this_thread::sleep_for(10ms);
+    }
+    return false;
+  }
+
+  json raw_reply(ControlClient& client) {
+    auto line = client.read_raw_line(kTimeout);
+    if (!line) throw std::runtime_error("connection closed");
+    return json::parse(*line);
+  }
+
+  std::filesystem::path dir_;
+  std::filesystem::path socket_path_;
+  boost::asio::io_context io_;
+  boost::asio::executor_work_guard<boost::asio::io_context::executor_type> work_ =
+      boost::asio::make_work_guard(io_);
+  std::unique_ptr<ControlServer> server_;
+  std::thread thread_;
+  std::atomic<int> calls_{0};
+};
+
+TEST_F(ControlServerTest, RoundTripAndHandlerErrors) {
+  start_server();
+  ControlClient client(socket_path_);
+  EXPECT_EQ(client.call("echo", {{"a", 1}, {"b", "two"}}), (json{{"a", 1}, {"b", "two"}}));
+  try {
+    client.call("fail");
+    FAIL() << "no error";
+  } catch (const RpcError& e) {
+    EXPECT_EQ(e.code(), -32001);
+    EXPECT_STREQ(e.what(), "wrong state");
+  }
+  try {
+    client.call("boom");
+    FAIL() << "no error";
+  } catch (const RpcError& e) {
+    EXPECT_EQ(e.code(), -32603);
+    EXPECT_STREQ(e.what(), "internal error: boom");
+  }
+  try {
+    client.call("no.such.method");
+    FAIL() << "no error";
+  } catch (const RpcError& e) {
+    EXPECT_EQ(e.code(), -32601);
+  }
+  // The connection survives handler errors.
+  EXPECT_EQ(client.call("echo", {{"after", true}}), (json{{"after", true}}));
+  EXPECT_EQ(on_io([this] { return server_->client_count(); }), 1u);
+}
+
+TEST_F(ControlServerTest, EchoesNumberStringAndNullIds) {
+  start_server();
+  ControlClient client(socket_path_);
+  for (const json& id : {json(42), json("req-7"), json(nullptr), json(-3), json(1.5)}) {
+    client.send_raw(request(id, "echo", {{"x", 1}}));
+    json reply = raw_reply(client);
+    EXPECT_EQ(reply, (json{{"jsonrpc", "2.0"}, {"id", id}, {"result", {{"x", 1}}}}));
+  }
+}
+
+TEST_F(ControlServerTest, AbsentParamsAreAnEmptyObject) {
+  start_server();
+  ControlClient client(socket_path_);
+  client.send_raw(R"({"jsonrpc":"2.0","id":1,"method":"echo"})"
+                  "\n");
+  EXPECT_EQ(raw_reply(client)["result"], json::object());
+  client.send_raw(R"({"jsonrpc":"2.0","id":2,"method":"echo","params":null})"
+                  "\n");
+  EXPECT_EQ(raw_reply(client)["result"], json::object());
+}
+
+TEST_F(ControlServerTest, MalformedRequestsGetTheirCodeAndTheConnectionSurvives) {
+  start_server();
+  ControlClient client(socket_path_);
+  struct Case {
+    std::string line;
+    int code;
+    json id;
+  };
+  const std::vector<Case> cases = {
+      {"{bad json", -32700, nullptr},
+      {"{\"jsonrpc\":\"2.0\",\"id\":12,\"method\":\"echo\",\"params\":{\"s\":\"\xff\"}}", -32700,
+       nullptr},
+      {"[1,2]", -32600, nullptr},
+      {"\"just a string\"", -32600, nullptr},
+      {R"({"jsonrpc":"2.0","id":5})", -32600, 5},
+      {R"({"jsonrpc":"2.0","id":6,"method":7})", -32600, 6},
+      {R"({"jsonrpc":"1.0","id":7,"method":"echo"})", -32600, 7},
+      {R"({"id":8,"method":"echo"})", -32600, 8},
+      {R"({"jsonrpc":"2.0","id":{"a":1},"method":"echo"})", -32600, nullptr},
+      {R"({"jsonrpc":"2.0","id":[1],"method":"echo"})", -32600, nullptr},
+      {R"({"jsonrpc":"2.0","id":true,"method":"echo"})", -32600, nullptr},
+      {R"({"jsonrpc":"2.0","id":9,"method":"echo","params":[1]})", -32602, 9},
+      {R"({"jsonrpc":"2.0","id":10,"method":"echo","params":3})", -32602, 10},
+      {R"({"jsonrpc":"2.0","id":11,"method":"nope"})", -32601, 11},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.line);
+    client.send_raw(c.line + "\n");
+    json reply = raw_reply(client);
+    EXPECT_EQ(reply["jsonrpc"], "2.0");
+    EXPECT_EQ(reply["id"], c.id);
+    EXPECT_EQ(reply["error"]["code"], c.code);
+    EXPECT_TRUE(reply["error"]["message"].is_string());
+    EXPECT_FALSE(reply.contains("result"));
+    EXPECT_EQ(client.call("echo", {{"ok", 1}}), (json{{"ok", 1}}));
+  }
+  // Deep nesting is refused before parsing (copying such a value would exhaust the stack).
+  client.send_raw(std::string(300000, '[') + std::string(300000, ']') + "\n");
+  EXPECT_EQ(
+      raw_reply(client)["error"],
+      (json{{"code", -32700}, {"message", "parse error: JSON nested deeper than 64 levels"}}));
+  // Brackets inside strings (with escaped quotes) do not count.
+  const std::string brackets = std::string(70, '[') + "\\\"{";
+  client.send_raw(request(1, "echo", {{"s", brackets}}));
+  EXPECT_EQ(raw_reply(client)["result"]["s"], brackets);
+  client.send_raw("{bad json\n");
+  EXPECT_EQ(raw_reply(client)["error"]["message"].get<std::string>().rfind("parse error", 0), 0u);
+  client.send_raw(R"({"jsonrpc":"2.0","id":9,"method":"echo","params":[1]})"
+                  "\n");
+  EXPECT_EQ(raw_reply(client)["error"]["message"], "params must be an object");
+}
+
+TEST_F(ControlServerTest, EmptyLinesAndCarriageReturnsAreFramingOnly) {
+  start_server();
+  ControlClient client(socket_path_);
+  // Split across sends, with CRLF and blank lines: exactly two replies, in order.
+  client.send_raw("\n\r\n{\"jsonrpc\":\"2.0\",\"id\":1,\"meth");
+  client.send_raw("od\":\"echo\",\"params\":{\"n\":1}}\r\n\n{\"jsonrpc\":\"2.0\",\"id\":2,");
+  client.send_raw("\"method\":\"echo\"}\n");
+  EXPECT_EQ(raw_reply(client)["id"], 1);
+  EXPECT_EQ(raw_reply(client)["id"], 2);
+  EXPECT_EQ(client.call("echo", {{"n", 3}}), (json{{"n", 3}}));
+  EXPECT_EQ(calls_.load(), 3);
+}
+
+TEST_F(ControlServerTest, NotificationRequestsRunButGetNoReply) {
+  start_server();
+  ControlClient client(socket_path_);
+  client.send_raw(R"({"jsonrpc":"2.0","method":"echo","params":{}})"
+                  "\n");
+  client.send_raw(R"({"jsonrpc":"2.0","method":"fail"})"
+                  "\n");
+  client.send_raw(R"({"jsonrpc":"2.0","method":"echo","params":[1]})"
+                  "\n");
+  client.send_raw(request(77, "echo"));
+  EXPECT_EQ(raw_reply(client)["id"], 77);
+  EXPECT_EQ(calls_.load(), 3);  // echo, fail, echo(77); the bad-params one never reaches it
+}
+
+TEST_F(ControlServerTest, TooLargeLineIsRefusedThenClosedOthersCarryOn) {
+  start_server();
+  ControlClient other(socket_path_);
+  const std::string expected =
+      R"({"jsonrpc":"2.0","id":null,"error":{"code":-32002,"message":"request too large: more than 1048576 bytes without a newline"}})";
+  {
+    ControlClient big(socket_path_);
+    big.send_raw(std::string((1 << 20) + 1, 'x') + "\n");
+    EXPECT_EQ(big.read_raw_line(kTimeout), expected);
+    EXPECT_EQ(big.read_raw_line(kTimeout), std::nullopt);  // closed by the server
+  }
+  {
+    // Detected before any newline arrives.
+    ControlClient big(socket_path_);
+    big.send_raw(std::string((1 << 20) + 1, '{'));
+    EXPECT_EQ(big.read_raw_line(kTimeout), expected);
+    EXPECT_EQ(big.read_raw_line(kTimeout), std::nullopt);
+  }
+  {
+    // A line of exactly the limit is fine.
+    ControlClient exact(socket_path_);
+    std::string line = request(1, "echo", {{"s", ""}});
+    line.pop_back();
+    const std::size_t padding = (1 << 20) - line.size();
+    line = request(1, "echo", {{"s", std::string(padding, 'p')}});
+    ASSERT_EQ(line.size(), (1u << 20) + 1);
+    exact.send_raw(line);
+    EXPECT_EQ(raw_reply(exact)["result"]["s"].get<std::string>().size(), padding);
+  }
+  EXPECT_EQ(other.call("echo", {{"still", "here"}}), (json{{"still", "here"}}));
+  ControlClient fresh(socket_path_);
+  EXPECT_EQ(fresh.call("echo"), json::object());
+  EXPECT_TRUE(eventually([this] { return server_->client_count() == 2; }));
+}
+
+TEST_F(ControlServerTest, ClientsThatVanishMidRequestOrMidReplyAreRemoved) {
+  start_server();
+  ControlClient survivor(socket_path_);
+  int half = raw_connect(socket_path_);
+  raw_send(half, R"({"jsonrpc":"2.0","id":1,"met)");
+  close(half);
+  // Asks for a big reply and leaves before reading it: the server's write fails (EPIPE).
+  for (int i = 0; i < 5; ++i) {
+    int leaver = raw_connect(socket_path_);
+    raw_send(leaver, request(i, "echo", {{"s", std::string(512 * 1024, 'z')}}));
+    close(leaver);
+  }
+  EXPECT_TRUE(eventually([this] { return server_->client_count() == 1; }));
+  EXPECT_EQ(survivor.call("echo", {{"n", 1}}), (json{{"n", 1}}));
+}
+
+TEST_F(ControlServerTest, SubscriberThatStopsReadingIsDroppedOthersGetEverything) {
+  start_server();
+  int stalled = raw_connect(socket_path_, 4096);
+  raw_send(stalled, request(1, "events.subscribe"));
+  EXPECT_EQ(json::parse(raw_read_line(stalled))["result"], (json{{"subscribed", true}}));
+
+  ControlClient reader(socket_path_);
+  reader.subscribe();
+  ASSERT_EQ(on_io([this] { return server_->subscriber_count(); }), 2u);
+
+  // 20 batches of 1000 notifications of ~1 KB: 20 MB in all. Each batch waits for the reading
+  // subscriber, so only the stalled one falls behind.
+  const std::string padding(1000, 'n');
+  constexpr int kBatches = 20;
+  constexpr int kPerBatch = 1000;
+  long long expected_seq = 0;
+  for (int batch = 0; batch < kBatches; ++batch) {
+    on_io([&] {
+      for (int i = 0; i < kPerBatch; ++i) {
+        server_->notify("notify.event",
+                        {{"job", 1}, {"seq", batch * kPerBatch + i}, {"pad", padding}});
+      }
+      return 0;
+    });
+    for (int i = 0; i < kPerBatch; ++i) {
+      auto notification = reader.next_notification(kTimeout);
+      ASSERT_TRUE(notification.has_value());
+      ASSERT_EQ((*notification)["params"]["seq"], expected_seq);
+      ++expected_seq;
+    }
+  }
+  EXPECT_EQ(on_io([this] { return server_->subscriber_count(); }), 1u);
+  EXPECT_EQ(on_io([this] { return server_->client_count(); }), 1u);
+
+  // The stalled client gets a prefix of the stream and then the end of it.
+  std::size_t received = 0;
+  char buffer[65536];
+  for (;;) {
+    ssize_t n = recv(stalled, buffer, sizeof(buffer), 0);
+    if (n <= 0) break;
+    received += static_cast<std::size_t>(n);
+  }
+  close(stalled);
+  EXPECT_LT(received, 20u * 1000 * 1000);
+  EXPECT_EQ(reader.call("echo", {{"alive", true}}), (json{{"alive", true}}));
+}
+
+TEST_F(ControlServerTest, TenSubscribersEachGetAThousandNotificationsInOrder) {
+  start_server();
+  std::vector<std::unique_ptr<ControlClient>> clients;
+  for (int i = 0; i < 10; ++i) {
+    clients.push_back(std::make_unique<ControlClient>(socket_path_));
+    clients.back()->subscribe();
+  }
+  ASSERT_EQ(on_io([this] { return server_->subscriber_count(); }), 10u);
+  on_io([this] {
+    for (int seq = 1; seq <= 1000; ++seq)
+      server_->notify("notify.event", {{"job", 3}, {"seq", seq}});
+    return 0;
+  });
+  for (auto& client : clients) {
+    for (int seq = 1; seq <= 1000; ++seq) {
+      auto notification = client->next_notification(kTimeout);
+      ASSERT_TRUE(notification.has_value());
+      ASSERT_EQ(*notification,
+                (json{{"method", "notify.event"}, {"params", {{"job", 3}, {"seq", seq}}}}));
+    }
+    EXPECT_EQ(client->next_notification(0ms), std::nullopt);
+  }
+}
+
+TEST_F(ControlServerTest, JobFilterPassesItsJobAndAllStatus) {
+  start_server();
+  ControlClient all(socket_path_);
+  all.subscribe();
+  ControlClient job2(socket_path_);
+  job2.subscribe(2);
+  ControlClient none(socket_path_);
+  on_io([this] {
+    server_->notify("notify.event", {{"job", 1}, {"seq", 1}});
+    server_->notify("notify.event", {{"job", 2}, {"seq", 2}});
+    server_->notify("notify.status", {{"name", "mk3"}});
+    server_->notify("notify.event", {{"job", 2}, {"seq", 3}});
+    return 0;
+  });
+  // Each call's reply comes after the notifications queued before it; call() keeps them.
+  for (auto* client : {&all, &job2, &none}) client->call("echo");
+  auto drain = [](ControlClient& client) {
+    std::vector<json> params;
+    while (auto n = client.next_notification(0ms)) params.push_back((*n)["params"]);
+    return params;
+  };
+  EXPECT_EQ(drain(all), (std::vector<json>{{{"job", 1}, {"seq", 1}},
+                                           {{"job", 2}, {"seq", 2}},
+                                           {{"name", "mk3"}},
+                                           {{"job", 2}, {"seq", 3}}}));
+  EXPECT_EQ(
+      drain(job2),
+      (std::vector<json>{{{"job", 2}, {"seq", 2}}, {{"name", "mk3"}}, {{"job", 2}, {"seq", 3}}}));
+  EXPECT_TRUE(drain(none).empty());
+  try {
+    none.call("events.subscribe", {{"job", "seven"}});
+    FAIL() << "no error";
+  } catch (const RpcError& e) {
+    EXPECT_EQ(e.code(), -32602);
+  }
+}
+
+TEST_F(ControlServerTest, SocketFileHasModeAndGroupAndIsRemovedAtStop) {
+  if (geteuid() != 0) GTEST_SKIP() << "chown to another group needs root";
+  const group* dialout = getgrnam("dialout");
+  ASSERT_NE(dialout, nullptr);
+  auto server_options = options();
+  server_options.group = dialout->gr_gid;
+  start_server(server_options);
+  struct stat info {};
+  ASSERT_EQ(lstat(socket_path_.c_str(), &info), 0);
+  EXPECT_TRUE(S_ISSOCK(info.st_mode));
+  EXPECT_EQ(info.st_mode & 07777, 0660u);
+  EXPECT_EQ(info.st_gid, dialout->gr_gid);
+  stop_server();
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(socket_path_)));
+}
+
+TEST_F(ControlServerTest, ASecondServerOnTheSamePathRefuses) {
+  start_server();
+  boost::asio::io_context other_io;
+  ControlServer second(other_io, options(), [](const RpcCall&) { return json(); });
+  try {
+    second.start();
+    FAIL() << "second server started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "another zipfabd is listening on " + socket_path_.string());
+  }
+  second.stop();  // must not remove the first server's socket
+  ControlClient client(socket_path_);
+  EXPECT_EQ(client.call("echo", {{"first", 1}}), (json{{"first", 1}}));
+}
+
+TEST_F(ControlServerTest, AStaleSocketFileIsReplaced) {
+  {
+    // A socket file whose listener died without unlinking it.
+    int fd = socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    std::strncpy(address.sun_path, socket_path_.c_str(), sizeof(address.sun_path) - 1);
+    ASSERT_EQ(bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof(address)), 0);
+    ASSERT_EQ(listen(fd, 1), 0);
+    close(fd);
+  }
+  ASSERT_TRUE(std::filesystem::is_socket(socket_path_));
+  start_server();
+  ControlClient client(socket_path_);
+  EXPECT_EQ(client.call("echo", {{"fresh", 1}}), (json{{"fresh", 1}}));
+}
+
+TEST_F(ControlServerTest, StartErrorsNameThePath) {
+  {
+    std::ofstream(socket_path_) << "not a socket";
+    boost::asio::io_context other_io;
+    ControlServer server(other_io, options(), [](const RpcCall&) { return json(); });
+    try {
+      server.start();
+      FAIL() << "started over a regular file";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "cannot listen on " + socket_path_.string() + ": it exists and is not a socket");
+    }
+    EXPECT_TRUE(std::filesystem::is_regular_file(socket_path_));
+  }
+  {
+    auto missing = options();
+    missing.socket_path = dir_ / "no-such-dir" / "zipfabd.sock";
+    boost::asio::io_context other_io;
+    ControlServer server(other_io, missing, [](const RpcCall&) { return json(); });
+    try {
+      server.start();
+      FAIL() << "started in a missing directory";
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "cannot listen on " + missing.socket_path.string() + ": No such file or directory");
+    }
+  }
+}
+
+TEST_F(ControlServerTest, StopClosesClientsAndRemovesTheSocket) {
+  start_server();
+  ControlClient client(socket_path_);
+  client.call("echo");
+  on_io([this] {
+    server_->stop();
+    return 0;
+  });
+  EXPECT_EQ(client.read_raw_line(kTimeout), std::nullopt);
+  EXPECT_FALSE(std::filesystem::exists(std::filesystem::symlink_status(socket_path_)));
+}
+
+TEST_F(ControlServerTest, HandlerSeesThePeerCredentials) {
+  start_server();
+  ControlClient first(socket_path_);
+  ControlClient second(socket_path_);
+  json me = first.call("whoami");
+  EXPECT_EQ(me["pid"], getpid());
+  EXPECT_EQ(me["uid"], getuid());
+  EXPECT_EQ(me["gid"], getgid());
+  const passwd* entry = getpwuid(getuid());
+  ASSERT_NE(entry, nullptr);
+  EXPECT_EQ(me["name"], entry->pw_name);
+  json other = second.call("whoami");
+  EXPECT_GT(me["client_id"].get<std::uint64_t>(), 0u);
+  EXPECT_NE(other["client_id"], me["client_id"]);
+}
+
+// Runs `body` in a child that became nobody:nogroup; returns what it wrote to the pipe.
+std::string as_nobody(const std::function<std::string()>& body) {
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) throw std::runtime_error("pipe failed");
+  pid_t child = fork();
+  if (child == 0) {
+    close(pipe_fds[0]);
+    std::string out;
+    if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) {
+      out = "cannot become nobody";
+    } else {
+      try {
+        out = body();
+      } catch (const std::exception& e) {
+        out = std::string("exception: ") + e.what();
+      }
+    }
+    ssize_t written = write(pipe_fds[1], out.data(), out.size());
+    _exit(written == static_cast<ssize_t>(out.size()) ? 0 : 1);
+  }
+  close(pipe_fds[1]);
+  std::string out;
+  char buffer[4096];
+  ssize_t n = 0;
+  while ((n = read(pipe_fds[0], buffer, sizeof(buffer))) > 0) out.append(buffer, n);
+  close(pipe_fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return out;
+}
+
+TEST_F(ControlServerTest, PeersOutsideTheGroupAreRefused) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root to become nobody";
+  const group* dialout = getgrnam("dialout");
+  ASSERT_NE(dialout, nullptr);
+  ASSERT_NE(getpwuid(65534), nullptr);
+  std::filesystem::permissions(dir_, std::filesystem::perms(0711));
+  auto server_options = options();
+  server_options.group = dialout->gr_gid;
+  start_server(server_options);
+  const auto path = socket_path_;
+
+  // The file mode stops nobody at connect().
+  std::string refused_at_connect = as_nobody([&]() -> std::string {
+    try {
+      ControlClient client(path);
+      return "connected";
+    } catch (const ControlConnectionError& e) {
+      return e.what();
+    }
+  });
+  EXPECT_EQ(refused_at_connect, "cannot connect to zipfabd at " + path.string() +
+                                    ": Permission denied (is your user in zipfabd's group?)");
+
+  // With a too-open mode the server itself refuses.
+  ASSERT_EQ(chmod(path.c_str(), 0666), 0);
+  const std::string expected_line =
+      R"({"jsonrpc":"2.0","id":null,"error":{"code":-32003,"message":"permission denied: uid 65534 (nobody) is not in group dialout"}})";
+  std::string refused_by_server = as_nobody([&]() -> std::string {
+    ControlClient client(path);
+    auto line = client.read_raw_line(kTimeout);
+    if (!line) return "closed without a reply";
+    auto after = client.read_raw_line(kTimeout);
+    return *line + (after ? " then more" : " then EOF");
+  });
+  EXPECT_EQ(refused_by_server, expected_line + " then EOF");
+
+  std::string call_error = as_nobody([&]() -> std::string {
+    ControlClient client(path);
+    try {
+      client.call("echo");
+      return "answered";
+    } catch (const RpcError& e) {
+      return std::to_string(e.code()) + " " + e.what();
+    }
+  });
+  EXPECT_EQ(call_error, "-32003 permission denied: uid 65534 (nobody) is not in group dialout");
+
+  // Root is still welcome.
+  ControlClient root(socket_path_);
+  EXPECT_EQ(root.call("echo", {{"root", 1}}), (json{{"root", 1}}));
+}
+
+}  // namespace
+}  // namespace zipfab::daemon
