@@ -30,6 +30,7 @@ include_directories(${CMAKE_SOURCE_DIR})
 add_subdirectory(profiles)
 add_subdirectory(geometry)
 add_subdirectory(printer)
+add_subdirectory(daemon)
 add_subdirectory(tools)
 add_subdirectory(bench)
 

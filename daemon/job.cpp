@@ -94,10 +94,11 @@ void apply_event(Job& job, const Json& event) {
         fmt::format("job {}: journal event {} ({}): {}", job_id, seq, type, what));
   };
   static const std::array<std::string_view, 21> known{
-      "submitted", "preparing",   "prepared",   "ready",    "awaiting-bed-clear",
-      "confirmed", "started",     "layer",      "paused",   "resumed",
-      "resends",   "error",       "plate-done", "done",     "cancelled",
-      "failed",    "interrupted", "requeued",   "recovered", "message",  "requested"};
+      "submitted", "preparing",   "prepared",   "ready",     "awaiting-bed-clear",
+      "confirmed", "started",     "layer",      "paused",    "resumed",
+      "resends",   "error",       "plate-done", "done",      "cancelled",
+      "failed",    "interrupted", "requeued",   "recovered", "message",
+      "requested"};
   if (std::find(known.begin(), known.end(), type) == known.end()) {
     job.last_seq = std::max(job.last_seq, seq);
     return;  // a newer daemon's event: nothing this one knows to take from it

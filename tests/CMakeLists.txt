@@ -21,6 +21,18 @@ zipfab_test_program(zipfab_printer_tests printer zipfab_printer)
 if(TARGET zipfab_printer_sim)
   zipfab_test_program(zipfab_link_tests link zipfab_printer_sim)
 endif()
+# The daemon's library: model, journal, control socket (real sockets, real files).
+if(TARGET zipfab_daemon)
+  zipfab_test_program(zipfab_daemon_tests daemon zipfab_daemon)
+endif()
+# End-to-end tests of zipfabd with the CLI and zipfab-sim, as an operator would run them.
+if(TARGET zipfabd)
+  zipfab_test_program(zipfab_daemon_e2e_tests daemon_e2e zipfab_daemon)
+  if(TARGET zipfab_daemon_e2e_tests)
+    add_dependencies(zipfab_daemon_e2e_tests zipfabd zipfab zipfab-sim)
+  endif()
+endif()
+
 # End-to-end tests run the built executables (zipfab, zipfab-sim) as a user would.
 zipfab_test_program(zipfab_integration_tests integration zipfab_printer nlohmann_json::nlohmann_json)
 if(TARGET zipfab_integration_tests)

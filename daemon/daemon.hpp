@@ -1,0 +1,126 @@
+// Daemon: zipfabd itself — the event loop, the jobs and their journals, one queue and session per
+// printer, the worker thread that prepares jobs, the control socket and systemd notification.
+#pragma once
+
+#include <boost/asio/io_context.hpp>
+#include <boost/asio/signal_set.hpp>
+#include <boost/asio/steady_timer.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "daemon/control_server.hpp"
+#include "daemon/daemon_config.hpp"
+#include "daemon/job.hpp"
+#include "daemon/job_journal.hpp"
+#include "daemon/printer_session.hpp"
+#include "daemon/systemd_notifier.hpp"
+
+namespace zipfab::daemon {
+
+class Daemon : public PrinterSessionListener {
+ public:
+  explicit Daemon(DaemonConfig config);
+  ~Daemon() override;
+
+  // Rebuilds the jobs from their journals, opens the control socket, tells systemd it is ready
+  // and runs until SIGTERM or SIGINT. Returns the exit code.
+  int run();
+
+  // Every printer's profiles can be loaded (InputError naming the config file, line and printer).
+  static void validate(const DaemonConfig& config);
+
+ private:
+  struct JobEntry {
+    Job job;
+    std::unique_ptr<JobJournal> journal;
+    bool streaming = false;      // a streamer runs a plate of this job
+    nlohmann::json cancel_user;  // who asked for the cancel the streamer is running
+    std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
+    printer::PrintJobState last_link;  // resend counters of the last "resends" event
+    std::chrono::steady_clock::time_point printing_since{};
+    double printing_s = 0;  // time spent printing on the current plate (for the ETA)
+  };
+
+  // Start-up.
+  void recover_jobs();
+  void recover_job(JobEntry& entry);
+  void load_bed_state();
+  void set_bed_clear(const std::string& printer, bool clear);
+
+  // The journal: every change goes through record().
+  nlohmann::json record(JobEntry& entry, const std::string& type, JobStatus state,
+                        nlohmann::json fields = nlohmann::json::object(), bool durable = true);
+  void push_status(const std::string& printer);
+
+  // The queue.
+  void prepare(JobEntry& entry);
+  void on_prepared(long long id, std::vector<PlateInfo> plates);
+  void on_prepare_failed(long long id, const std::string& message);
+  void schedule();
+  void start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume);
+  JobEntry* active_job(const std::string& printer);
+
+  // PrinterSessionListener (event loop thread).
+  void on_plate_layer(long long job, int plate, const printer::PrintJobState& state) override;
+  void on_plate_paused(long long job, int plate, const printer::PauseEvent& event) override;
+  void on_plate_message(long long job, int plate, const std::string& text) override;
+  void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) override;
+
+  // The control socket's methods.
+  nlohmann::json dispatch(const RpcCall& call);
+  nlohmann::json daemon_info(const RpcCall& call);
+  nlohmann::json printers_list(const RpcCall& call);
+  nlohmann::json printer_status(const RpcCall& call);
+  nlohmann::json printer_status_of(const std::string& printer);
+  nlohmann::json job_submit(const RpcCall& call);
+  nlohmann::json job_list(const RpcCall& call);
+  nlohmann::json job_get(const RpcCall& call);
+  nlohmann::json job_pause(const RpcCall& call);
+  nlohmann::json job_resume(const RpcCall& call);
+  nlohmann::json job_cancel(const RpcCall& call);
+  JobEntry& job_param(const RpcCall& call);  // "job", else the active job of "printer"
+  std::string printer_param(const RpcCall& call, bool required);
+  nlohmann::json job_json(const JobEntry& entry) const;
+
+  // Stopping.
+  void begin_stop();
+  void finish_stop();
+  void tick();
+
+  // The worker thread: preparing jobs (slicing) off the event loop.
+  void worker_loop();
+  void post_work(std::function<void()> work);
+
+  DaemonConfig config_;
+  boost::asio::io_context io_;
+  boost::asio::signal_set signals_;
+  boost::asio::steady_timer tick_timer_;
+  std::unique_ptr<ControlServer> server_;
+  SystemdNotifier notifier_;
+  std::map<long long, JobEntry> jobs_;
+  std::map<std::string, std::unique_ptr<PrinterSession>> sessions_;
+  std::map<std::string, bool> bed_clear_;
+  long long next_id_ = 1;
+  std::chrono::steady_clock::time_point started_;
+  std::chrono::steady_clock::time_point last_watchdog_{};
+  std::chrono::steady_clock::time_point stop_deadline_{};
+  bool stopping_ = false;
+  int exit_code_ = 0;
+
+  std::mutex work_mutex_;
+  std::condition_variable work_ready_;
+  std::deque<std::function<void()>> work_;
+  bool work_stop_ = false;
+  std::thread worker_;
+};
+
+}  // namespace zipfab::daemon

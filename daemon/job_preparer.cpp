@@ -1,0 +1,193 @@
+#include "daemon/job_preparer.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "geometry/design.hpp"
+#include "geometry/design_output.hpp"
+#include "geometry/design_pipeline.hpp"
+#include "geometry/plate_slicer.hpp"
+#include "geometry/slicer.hpp"
+#include "geometry/stl_reader.hpp"
+#include "printer/gcode_source.hpp"
+#include "printer/gcode_writer.hpp"
+#include "printer/line_protocol.hpp"
+#include "printer/print_hash.hpp"
+#include "printer/print_manifest.hpp"
+#include "profiles/input_error.hpp"
+#include "profiles/profile_loader.hpp"
+
+namespace zipfab::daemon {
+
+namespace {
+
+std::vector<std::string> job_overrides(const nlohmann::json& options) {
+  std::vector<std::string> out;
+  if (auto it = options.find("set"); it != options.end() && it->is_array()) {
+    for (const auto& item : *it) out.push_back(item.get<std::string>());
+  }
+  return out;
+}
+
+std::string option_text(const nlohmann::json& options, const char* key) {
+  auto it = options.find(key);
+  return it != options.end() && it->is_string() ? it->get<std::string>() : std::string();
+}
+
+std::string plate_stem(int number) {
+  return geometry::DesignPipeline::plate_stem(number);
+}
+
+// Slices a LayerStack into <stem>.gcode and its manifest inside `out`; returns the plate.
+PlateInfo write_plate(geometry::DesignOutput& out, int number, const geometry::LayerStack& stack,
+                      const profiles::Settings& settings, const std::string& input_sha256) {
+  const std::string stem = plate_stem(number);
+  const std::string gcode_name = stem + ".gcode";
+  const printer::GcodeWriter writer(settings);
+  std::ofstream gcode(out.path(gcode_name), std::ios::binary);
+  const auto summary = writer.write(stack, gcode);
+  gcode.close();
+  if (!gcode) throw std::runtime_error(fmt::format("{}: cannot write", gcode_name));
+  const auto manifest =
+      printer::PrintManifest::make(stack, settings, summary, input_sha256, gcode_name);
+  const std::string manifest_name = printer::PrintManifest::file_name(stem);
+  out.write_text(manifest_name, manifest.dump(2) + "\n");
+
+  PlateInfo plate;
+  plate.number = number;
+  plate.gcode = "plates/" + gcode_name;
+  plate.manifest = "plates/" + manifest_name;
+  plate.layers = static_cast<int>(stack.layers.size());
+  const printer::LineProtocol protocol(
+      static_cast<std::size_t>(settings.get_int("max_line_bytes")));
+  plate.commands = printer::GcodeSource::scan(out.path(gcode_name), protocol).commands;
+  if (stack.mesh_pause) plate.mesh_pause_after_layer = stack.mesh_pause->after_layer;
+  plate.estimated_time_s = std::round(summary.estimated_time_s);
+  plate.filament_g = std::round(summary.filament_g * 100) / 100;
+  return plate;
+}
+
+std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
+                                      const nlohmann::json& options, const PrinterConfig& printer,
+                                      geometry::DesignOutput& out) {
+  geometry::Design design = geometry::Design::load(input.string());
+  // The plates are packed for the bed they are printed on: this printer's profile.
+  design.apply_set("printer=" + printer.profile);
+  if (auto material = option_text(options, "material"); !material.empty())
+    design.apply_set("material=" + material);
+  if (auto mesh = option_text(options, "mesh"); !mesh.empty()) design.apply_set("mesh=" + mesh);
+  for (const auto& assignment : printer.overrides) design.apply_set(assignment);
+  for (const auto& assignment : job_overrides(options)) design.apply_set(assignment);
+
+  const profiles::ProfileLoader loader;
+  const geometry::DesignPipeline pipeline(design, loader);
+  pipeline.write_geometry(out);
+  profiles::Settings settings = pipeline.settings();
+  settings.set("center_part", false, "zipfabd: plates are placed on the bed");
+  nlohmann::json manifest = pipeline.manifest();
+  std::vector<PlateInfo> plates;
+  for (auto& plate_json : manifest["plates"]) {
+    const int number = plate_json["number"];
+    const auto& plate = pipeline.plates()[static_cast<std::size_t>(number - 1)];
+    const auto stack = geometry::PlateSlicer::slice(pipeline, plate, settings);
+    const std::string stl_sha = printer::Sha256::file_hex(out.path(plate_stem(number) + ".stl"));
+    plates.push_back(write_plate(out, number, stack, settings, stl_sha));
+    plate_json["gcode"] = plate_stem(number) + ".gcode";
+  }
+  out.write_text("design.manifest.json", manifest.dump(2) + "\n");
+  return plates;
+}
+
+std::vector<PlateInfo> prepare_stl(const std::filesystem::path& input,
+                                   const nlohmann::json& options, const PrinterConfig& printer,
+                                   geometry::DesignOutput& out) {
+  const auto settings = JobPreparer::settings_for(options, printer);
+  const auto mesh = geometry::StlReader::read(input.string());
+  const auto stack = geometry::Slicer::slice(mesh, settings, settings.get_bool("mesh_embed"));
+  return {write_plate(out, 1, stack, settings, printer::Sha256::file_hex(input))};
+}
+
+std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
+                                     const nlohmann::json& options, const PrinterConfig& printer,
+                                     geometry::DesignOutput& out) {
+  const auto settings = JobPreparer::settings_for(options, printer);
+  const printer::LineProtocol protocol(
+      static_cast<std::size_t>(settings.get_int("max_line_bytes")));
+  // Checked before anything is copied: a line too long for the firmware names its line.
+  const auto scan = printer::GcodeSource::scan(input, protocol);
+  const std::string stem = plate_stem(1);
+  std::filesystem::copy_file(input, out.path(stem + ".gcode"));
+  // A G-code job has no layer stack: its manifest holds what the streamer needs (settings).
+  nlohmann::json manifest;
+  manifest["generator"] = "zipfabd";
+  manifest["gcode_file"] = stem + ".gcode";
+  manifest["input_sha256"] = printer::Sha256::file_hex(input);
+  manifest["layer_count"] = scan.layers;
+  manifest["gcode_lines"] = scan.file_lines;
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& [key, entry] : settings.entries())
+    values[std::string(key)] = profiles::Settings::value_text(entry);
+  manifest["settings"] = std::move(values);
+  const std::string manifest_name = printer::PrintManifest::file_name(stem);
+  out.write_text(manifest_name, manifest.dump(2) + "\n");
+
+  PlateInfo plate;
+  plate.number = 1;
+  plate.gcode = "plates/" + stem + ".gcode";
+  plate.manifest = "plates/" + manifest_name;
+  plate.layers = scan.layers;
+  plate.commands = scan.commands;
+  return {plate};
+}
+
+}  // namespace
+
+profiles::Settings JobPreparer::settings_for(const nlohmann::json& options,
+                                             const PrinterConfig& printer) {
+  profiles::ProfileChoice choice;
+  choice.printer = printer.profile;
+  choice.material = option_text(options, "material");
+  if (choice.material.empty()) choice.material = printer.material;
+  choice.mesh = options.contains("mesh") ? option_text(options, "mesh") : printer.mesh;
+  choice.overrides = printer.overrides;
+  for (auto& assignment : job_overrides(options)) choice.overrides.push_back(assignment);
+  return profiles::ProfileLoader().load(choice);
+}
+
+std::vector<PlateInfo> JobPreparer::prepare(JobKind kind, const std::filesystem::path& input,
+                                            const nlohmann::json& options,
+                                            const PrinterConfig& printer,
+                                            const std::filesystem::path& job_dir) {
+  geometry::DesignOutput out(job_dir / "plates");
+  std::vector<PlateInfo> plates;
+  switch (kind) {
+    case JobKind::design:
+      plates = prepare_design(input, options, printer, out);
+      break;
+    case JobKind::stl:
+      plates = prepare_stl(input, options, printer, out);
+      break;
+    case JobKind::gcode:
+      plates = prepare_gcode(input, options, printer, out);
+      break;
+  }
+  out.commit();
+  return plates;
+}
+
+profiles::Settings JobPreparer::plate_settings(const std::filesystem::path& manifest_path) {
+  std::ifstream in(manifest_path);
+  if (!in) throw std::runtime_error(manifest_path.string() + ": cannot read");
+  const auto manifest = nlohmann::json::parse(in, nullptr, false);
+  if (manifest.is_discarded() || !manifest.contains("settings"))
+    throw std::runtime_error(manifest_path.string() + ": not a plate manifest");
+  auto settings = profiles::Settings::defaults();
+  for (const auto& [key, value] : manifest["settings"].items()) {
+    settings.set_from_text(key, value.get<std::string>(), manifest_path.string());
+  }
+  return settings;
+}
+
+}  // namespace zipfab::daemon

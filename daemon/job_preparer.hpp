@@ -1,0 +1,34 @@
+// JobPreparer: turns a job's input (design, STL, G-code) into plates with G-code and manifests in
+// the job's directory. Runs on the daemon's worker thread: the event loop never waits for it.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "daemon/daemon_config.hpp"
+#include "daemon/job.hpp"
+#include "profiles/settings.hpp"
+
+namespace zipfab::daemon {
+
+class JobPreparer {
+ public:
+  // Writes <job_dir>/plates/ at once (one rename; nothing half-written on error) and returns
+  // the plates, their files named relative to job_dir. Throws InputError for input the
+  // pipeline refuses (the message names the file, key or line), std::exception otherwise.
+  static std::vector<PlateInfo> prepare(JobKind kind, const std::filesystem::path& input,
+                                        const nlohmann::json& options, const PrinterConfig& printer,
+                                        const std::filesystem::path& job_dir);
+
+  // The settings a plate was sliced with, rebuilt from its manifest (the streamer's park
+  // position, temperatures and line limits): exact, whatever profiles changed since.
+  static profiles::Settings plate_settings(const std::filesystem::path& manifest);
+
+  // The settings for a printer and job options without an input (G-code jobs, checks at
+  // submit): printer profile < material < mesh < config overrides < job overrides.
+  static profiles::Settings settings_for(const nlohmann::json& options,
+                                         const PrinterConfig& printer);
+};
+
+}  // namespace zipfab::daemon
