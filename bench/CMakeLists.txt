@@ -9,3 +9,8 @@ foreach(source ${ZIPFAB_BENCH_SOURCES})
   target_compile_definitions(bench_${name} PRIVATE ZIPFAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                    ZIPFAB_BINARY_DIR="${CMAKE_BINARY_DIR}")
 endforeach()
+
+# bench/daemon runs zipfabd against a simulated printer inside the bench process.
+if(TARGET bench_daemon)
+  target_link_libraries(bench_daemon PRIVATE zipfab_daemon zipfab_printer_sim)
+endif()

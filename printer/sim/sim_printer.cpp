@@ -50,6 +50,7 @@ struct SimPrinter::Impl {
   SimStats stats;
   std::vector<TraceEntry> entries;
   std::vector<TraceEvent> events;
+  std::chrono::steady_clock::time_point started_at;  // the event loop's t = 0
 
   std::ofstream trace;
   std::chrono::steady_clock::time_point last_flush;
@@ -183,6 +184,11 @@ std::vector<TraceEvent> SimPrinter::events() const {
   return impl_->events;
 }
 
+std::chrono::steady_clock::time_point SimPrinter::started_at() const {
+  std::lock_guard lock(impl_->mu);
+  return impl_->started_at;
+}
+
 // The event loop: the wire (bytes with arrival times at the baud rate), the firmware, and the
 // paced output, on one thread with ppoll().
 void SimPrinter::Impl::run() {
@@ -193,6 +199,10 @@ void SimPrinter::Impl::run() {
   }
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
+  {
+    std::lock_guard lock(mu);
+    started_at = t0;
+  }
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   const double byte_s = opt.baud > 0 ? 10.0 / static_cast<double>(opt.baud) : 0.0;
 

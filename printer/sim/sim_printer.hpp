@@ -1,6 +1,7 @@
 // SimPrinter: a Marlin-like firmware on a pseudo terminal, with fault injection and a trace.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ class SimPrinter {
   SimStats stats() const;
   std::vector<TraceEntry> executed() const;
   std::vector<TraceEvent> events() const;
+
+  // The steady_clock instant the event loop took as t = 0 (TraceEntry::t_s, TraceEvent::t_s
+  // count from it), so a caller can set its own clock readings against the trace; a
+  // default-constructed time_point until run() has begun.
+  std::chrono::steady_clock::time_point started_at() const;
 
  private:
   struct Impl;

@@ -1,0 +1,560 @@
+// bench/daemon: zipfabd's latencies. (1) Control-socket round trips with ControlClient:
+// daemon.info and printer.status on an open connection, and connect + daemon.info + close.
+// (2) The delay from `zipfab resume` (and from a direct job.resume call) to the resume's return
+// move reaching the printer, at every one of a G-code job's mesh pauses; goal: under 50 ms.
+// The simulated printer runs inside this process, so every executed command carries the time
+// the simulator executed it (SimPrinter::started_at() + TraceEntry::t_s, steady clock).
+// Run by hand; never part of ctest.
+//
+//   build/bench/daemon [--runs N] [--bauds 0,115200] [--log-level info] [--keep DIR]
+//                      [--zipfab PATH] [--zipfabd PATH]
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/bench_process.hpp"
+#include "daemon/control_client.hpp"
+#include "printer/sim/sim_printer.hpp"
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using zipfab::daemon::ControlClient;
+
+namespace {
+
+const fs::path binary_dir = ZIPFAB_BINARY_DIR;
+
+double ms_between(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double, std::milli>(to - from).count();
+}
+
+// Median, p99 (nearest rank), min and max of a sample in milliseconds.
+struct Summary {
+  std::size_t count = 0;
+  double median_ms = 0, p99_ms = 0, min_ms = 0, max_ms = 0;
+
+  static Summary of(std::vector<double> sample_ms) {
+    Summary summary;
+    summary.count = sample_ms.size();
+    if (sample_ms.empty()) return summary;
+    std::sort(sample_ms.begin(), sample_ms.end());
+    const std::size_t n = sample_ms.size();
+    summary.median_ms =
+        n % 2 == 1 ? sample_ms[n / 2] : (sample_ms[n / 2 - 1] + sample_ms[n / 2]) / 2;
+    const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
+    summary.p99_ms = sample_ms[std::max<std::size_t>(rank, 1) - 1];
+    summary.min_ms = sample_ms.front();
+    summary.max_ms = sample_ms.back();
+    return summary;
+  }
+};
+
+void print_header() {
+  std::cout << fmt::format("{:<52} {:>5} {:>10} {:>10} {:>10} {:>10}\n", "measure", "runs",
+                           "median ms", "p99 ms", "min ms", "max ms");
+}
+
+void print_row(const std::string& name, const std::vector<double>& sample_ms,
+               const std::string& note = {}) {
+  if (sample_ms.empty()) {
+    std::cout << fmt::format("{:<52} {:>5} {:>10}  {}\n", name, 0, "-", note);
+    return;
+  }
+  const auto s = Summary::of(sample_ms);
+  std::cout << fmt::format("{:<52} {:>5} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f}{}\n", name,
+                           s.count, s.median_ms, s.p99_ms, s.min_ms, s.max_ms,
+                           note.empty() ? "" : "  " + note);
+  std::cout.flush();
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string last_lines(const fs::path& path, std::size_t count) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  std::string out;
+  for (std::size_t i = lines.size() > count ? lines.size() - count : 0; i < lines.size(); ++i)
+    out += "  " + lines[i] + "\n";
+  return out;
+}
+
+// A G-code job with `pauses` mesh pauses: one per layer, after every layer but the last. Each
+// layer is a square of four extrusions; the pause marker is the line the slicer writes.
+void write_gcode(const fs::path& path, int pauses) {
+  std::ofstream out(path);
+  out << "; bench/daemon: " << pauses << " mesh pauses\n"
+      << "G90\nM83\nM140 S60\nM104 S215\nG28\nM190 S60\nM109 S215\nG92 E0\n";
+  for (int layer = 0; layer <= pauses; ++layer) {
+    const double z_mm = 0.2 * (layer + 1);
+    const double offset_mm = (layer % 10) * 0.5;  // every layer starts somewhere else
+    out << fmt::format(";LAYER:{}\n;Z:{:.1f}\nG1 Z{:.1f} F720\n", layer, z_mm, z_mm)
+        << fmt::format("G0 X{:.1f} Y{:.1f} F9000\n", 100 + offset_mm, 100 + offset_mm)
+        << fmt::format("G1 X{:.1f} Y{:.1f} E0.8 F1500\n", 120 + offset_mm, 100 + offset_mm)
+        << fmt::format("G1 X{:.1f} Y{:.1f} E0.8\n", 120 + offset_mm, 120 + offset_mm)
+        << fmt::format("G1 X{:.1f} Y{:.1f} E0.8\n", 100 + offset_mm, 120 + offset_mm)
+        << fmt::format("G1 X{:.1f} Y{:.1f} E0.8\n", 100 + offset_mm, 100 + offset_mm);
+    if (layer < pauses) out << fmt::format("@pause mesh layer={} z={:.3f}\n", layer, z_mm);
+  }
+  out << "M104 S0\nM140 S0\nM84\n";
+  if (!out) throw std::runtime_error(path.string() + ": cannot write");
+}
+
+// zipfabd as a child process, killed (SIGTERM, then SIGKILL) when this goes away.
+class DaemonProcess {
+ public:
+  DaemonProcess(const fs::path& binary, const fs::path& config, const std::string& log_level,
+                const fs::path& log)
+      : log_(log) {
+    std::cout.flush();
+    std::fflush(nullptr);
+    std::vector<std::string> argv = {binary.string(), "--config", config.string(), "--log-level",
+                                     log_level};
+    std::vector<char*> raw;
+    for (auto& arg : argv) raw.push_back(arg.data());
+    raw.push_back(nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd < 0) throw std::runtime_error(log.string() + ": cannot write");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+      ::execv(raw[0], raw.data());
+      ::_exit(127);
+    }
+    ::close(fd);
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+  }
+  ~DaemonProcess() { stop(); }
+  DaemonProcess(const DaemonProcess&) = delete;
+  DaemonProcess& operator=(const DaemonProcess&) = delete;
+
+  bool exited() {
+    int status = 0;
+    if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) pid_ = -1;
+    return pid_ <= 0;
+  }
+
+  void stop() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    for (int i = 0; i < 500; ++i) {
+      if (exited()) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+  const fs::path& log() const { return log_; }
+
+ private:
+  fs::path log_;
+  pid_t pid_ = -1;
+};
+
+struct Options {
+  int runs = 100;
+  std::vector<long> bauds = {0, 115200};
+  std::string log_level = "info";
+  fs::path keep;
+  fs::path zipfab = binary_dir / "tools" / "zipfab";
+  fs::path zipfabd = binary_dir / "daemon" / "zipfabd";
+};
+
+// The figures of one daemon + simulator set-up.
+struct Setup {
+  long baud = 0;
+  std::vector<double> info_ms, status_ms, connect_ms, fsync_ms, cli_help_ms, true_ms;
+  std::vector<double> cli_delay_ms, cli_wall_ms, cli_first_line_ms;
+  std::vector<double> direct_delay_ms, direct_call_ms, direct_first_line_ms;
+  std::vector<double> return_after_first_ms;  // first resume line -> return move (both ways)
+  int wrong_return_moves = 0;                 // the first XY move was not to the paused XY
+  int cli_failures = 0;
+  std::string cli_failure;
+  double load_at_start[3] = {0, 0, 0};
+};
+
+// The next journal event of `job` named one of `names`; fails on an event that ends the job.
+nlohmann::json wait_event(ControlClient& events, long long job,
+                          const std::vector<std::string>& names, const DaemonProcess& daemon) {
+  const auto deadline = Clock::now() + std::chrono::seconds(120);
+  while (Clock::now() < deadline) {
+    auto message = events.next_notification(std::chrono::milliseconds(500));
+    if (!message || (*message)["method"] != "notify.event") continue;
+    const auto& event = (*message)["params"];
+    if (event.value("job", 0LL) != job) continue;
+    const std::string name = event.value("event", "");
+    if (std::find(names.begin(), names.end(), name) != names.end()) return event;
+    if (name == "failed" || name == "cancelled" || name == "interrupted") {
+      throw std::runtime_error(
+          fmt::format("job {} {}: {}\n{}", job, name, event.dump(), last_lines(daemon.log(), 20)));
+    }
+  }
+  throw std::runtime_error(fmt::format("no {} event of job {} within 120 s\n{}", names.front(), job,
+                                       last_lines(daemon.log(), 20)));
+}
+
+// What the simulator executed after a resume at t0: the first command, and the first G0/G1
+// with X or Y (the return move).
+struct ResumeTrace {
+  std::optional<Clock::time_point> first_line;
+  std::optional<Clock::time_point> return_move;
+  bool return_to_pause_xy = false;
+};
+
+ResumeTrace find_resume(const zipfab::printer::sim::SimPrinter& sim, std::size_t from,
+                        Clock::time_point t0, double pause_x, double pause_y) {
+  const auto started = sim.started_at();
+  const auto entries = sim.executed();
+  ResumeTrace trace;
+  for (std::size_t i = from; i < entries.size(); ++i) {
+    const auto& entry = entries[i];
+    const auto at = started + std::chrono::duration_cast<Clock::duration>(
+                                  std::chrono::duration<double>(entry.t_s));
+    if (at < t0) continue;  // the end of the park sequence, executed before the resume
+    if (!trace.first_line) trace.first_line = at;
+    const auto& command = entry.command;
+    const bool move = command.starts_with("G0 ") || command.starts_with("G1 ");
+    if (move &&
+        (command.find('X') != std::string::npos || command.find('Y') != std::string::npos)) {
+      trace.return_move = at;
+      trace.return_to_pause_xy =
+          std::abs(entry.x - pause_x) < 0.01 && std::abs(entry.y - pause_y) < 0.01;
+      break;
+    }
+  }
+  return trace;
+}
+
+// Append + fsync of a journal-sized line in the state directory: what each "confirmed" and
+// "resumed" event costs the daemon before it tells the streamer.
+std::vector<double> measure_fsync(const fs::path& dir, int runs) {
+  std::vector<double> sample;
+  const fs::path path = dir / "fsync-probe.jsonl";
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) return sample;
+  const std::string line(200, 'x');
+  for (int i = 0; i < runs; ++i) {
+    const auto start = Clock::now();
+    const bool ok = ::write(fd, (line + "\n").data(), line.size() + 1) ==
+                        static_cast<ssize_t>(line.size() + 1) &&
+                    ::fsync(fd) == 0;
+    if (ok) sample.push_back(ms_between(start, Clock::now()));
+  }
+  ::close(fd);
+  fs::remove(path);
+  return sample;
+}
+
+Setup run_setup(const Options& options, long baud, const fs::path& dir, bool round_trips) {
+  Setup setup;
+  setup.baud = baud;
+  getloadavg(setup.load_at_start, 3);
+  fs::create_directories(dir);
+  const fs::path state = dir / "state";
+  const fs::path socket = dir / "zipfabd.sock";
+  const fs::path config = dir / "zipfabd.yaml";
+  const fs::path gcode = dir / "pauses.gcode";
+  const int pauses = 2 * options.runs;  // the CLI and the direct call take turns
+  write_gcode(gcode, pauses);
+
+  zipfab::printer::sim::SimOptions sim_options;
+  sim_options.time_scale = 0;
+  sim_options.heat_time_scale = 0;
+  sim_options.baud = baud;
+  sim_options.record_in_memory = true;
+  zipfab::printer::sim::SimPrinter sim(sim_options);
+  sim.start();
+
+  std::ofstream(config) << "state_dir: " << state.string() << "\n"
+                        << "socket: " << socket.string() << "\n"
+                        << "group: \"\"\n"
+                        << "printers:\n"
+                        << "  - name: bench\n"
+                        << "    port: " << sim.slave_path() << "\n"
+                        << "    profile: prusa-mk4\n"
+                        << "    material: pla\n"
+                        << "    window: ping-pong\n";
+  DaemonProcess daemon(options.zipfabd, config, options.log_level, dir / "zipfabd.log");
+
+  // The socket answers, then the printer has been connected (handshake done).
+  std::unique_ptr<ControlClient> calls;
+  for (auto deadline = Clock::now() + std::chrono::seconds(20); !calls;) {
+    if (daemon.exited())
+      throw std::runtime_error("zipfabd exited at start:\n" + read_text(daemon.log()));
+    try {
+      calls = std::make_unique<ControlClient>(socket);
+      calls->call("daemon.info");
+    } catch (const std::exception&) {
+      calls.reset();
+      if (Clock::now() > deadline)
+        throw std::runtime_error("zipfabd did not answer within 20 s:\n" + read_text(daemon.log()));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  for (auto deadline = Clock::now() + std::chrono::seconds(20);;) {
+    auto status = calls->call("printer.status");
+    if (status.value("state", "") == "idle") break;
+    if (Clock::now() > deadline)
+      throw std::runtime_error("the printer did not become idle within 20 s: " + status.dump());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  ControlClient events(socket);
+  events.subscribe();
+  auto submitted = calls->call("job.submit", {{"path", gcode.string()}});
+  const long long job = submitted.at("job").at("id").get<long long>();
+
+  const bool have_cli = fs::exists(options.zipfab);
+  std::size_t cli_index = 0;
+  for (int pause = 0; pause < pauses; ++pause) {
+    auto paused = wait_event(events, job, {"paused"}, daemon);
+    const double pause_x = paused["position"].value("x", 0.0);
+    const double pause_y = paused["position"].value("y", 0.0);
+
+    if (pause == 0 && round_trips) {
+      // The job waits for the mesh and nothing else happens: the daemon only answers.
+      for (int i = 0; i < options.runs; ++i) {
+        auto start = Clock::now();
+        calls->call("daemon.info");
+        auto middle = Clock::now();
+        calls->call("printer.status");
+        auto end = Clock::now();
+        {
+          ControlClient fresh(socket);
+          fresh.call("daemon.info");
+        }
+        auto closed = Clock::now();
+        setup.info_ms.push_back(ms_between(start, middle));
+        setup.status_ms.push_back(ms_between(middle, end));
+        setup.connect_ms.push_back(ms_between(end, closed));
+      }
+      setup.fsync_ms = measure_fsync(state, options.runs);
+      // The CLI's start-up alone: the share of `zipfab resume` that is not the daemon's.
+      for (int i = 0; i < options.runs && fs::exists(options.zipfab); ++i) {
+        auto result = zipfab::bench::ProcessRun::run({options.zipfab.string(), "--help"},
+                                                     (dir / "help.out").string(),
+                                                     (dir / "help.err").string(), 30);
+        if (result.ok()) setup.cli_help_ms.push_back(result.wall_s * 1000);
+      }
+      // ... and what any process costs to start from here.
+      for (int i = 0; i < options.runs; ++i) {
+        auto result = zipfab::bench::ProcessRun::run({"/bin/true"}, (dir / "help.out").string(),
+                                                     (dir / "help.err").string(), 30);
+        if (result.ok()) setup.true_ms.push_back(result.wall_s * 1000);
+      }
+      fs::remove(dir / "help.out");
+      fs::remove(dir / "help.err");
+    }
+
+    const bool by_cli = have_cli && pause % 2 == 0;
+    const std::size_t executed_before = sim.executed().size();
+    bool resumed = true;
+    Clock::time_point t0, returned;
+    if (by_cli) {
+      const auto out = dir / fmt::format("resume-{}.out", cli_index);
+      const auto err = dir / fmt::format("resume-{}.err", cli_index);
+      ++cli_index;
+      t0 = Clock::now();
+      auto result = zipfab::bench::ProcessRun::run(
+          {options.zipfab.string(), "resume", "--yes", "--socket", socket.string()}, out.string(),
+          err.string(), 30);
+      returned = Clock::now();
+      if (result.ok()) {
+        fs::remove(out);
+        fs::remove(err);
+      } else {
+        ++setup.cli_failures;
+        setup.cli_failure = result.describe(30) + ": " + last_lines(err, 3);
+        resumed = false;
+      }
+    } else {
+      t0 = Clock::now();
+      calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
+      returned = Clock::now();
+    }
+    if (!resumed) {  // the CLI failed: resume directly (if it did not), and do not count this
+      try {
+        calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
+      } catch (const zipfab::daemon::RpcError&) {  // it had resumed before it failed
+      }
+      continue;
+    }
+
+    // The next pause (or the end) comes long after the return move: then read the trace.
+    wait_event(events, job, {"resumed"}, daemon);
+    std::optional<ResumeTrace> trace;
+    for (auto deadline = Clock::now() + std::chrono::seconds(30); Clock::now() < deadline;) {
+      trace = find_resume(sim, executed_before, t0, pause_x, pause_y);
+      if (trace->return_move) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (!trace || !trace->return_move)
+      throw std::runtime_error(fmt::format("pause {}: no return move within 30 s", pause));
+    if (!trace->return_to_pause_xy) ++setup.wrong_return_moves;
+    const double delay = ms_between(t0, *trace->return_move);
+    const double first = ms_between(t0, *trace->first_line);
+    setup.return_after_first_ms.push_back(ms_between(*trace->first_line, *trace->return_move));
+    if (by_cli) {
+      setup.cli_delay_ms.push_back(delay);
+      setup.cli_first_line_ms.push_back(first);
+      setup.cli_wall_ms.push_back(ms_between(t0, returned));
+    } else {
+      setup.direct_delay_ms.push_back(delay);
+      setup.direct_first_line_ms.push_back(first);
+      setup.direct_call_ms.push_back(ms_between(t0, returned));
+    }
+  }
+  wait_event(events, job, {"done"}, daemon);
+  daemon.stop();
+  sim.stop();
+  if (!have_cli) setup.cli_failure = "missing: " + options.zipfab.string();
+  return setup;
+}
+
+Options parse(int argc, char** argv) {
+  Options options;
+  for (int i = 1; i < argc; ++i) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h") {
+      std::cout << "usage: bench/daemon [--runs N] [--bauds 0,115200] [--log-level LEVEL] "
+                   "[--keep DIR] [--zipfab PATH] [--zipfabd PATH]\n";
+      std::exit(0);
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "bench/daemon: " << key << " needs a value (see --help)\n";
+      std::exit(2);
+    }
+    const std::string value = argv[++i];
+    if (key == "--runs") {
+      options.runs = std::atoi(value.c_str());
+    } else if (key == "--bauds") {
+      options.bauds.clear();
+      std::stringstream list(value);
+      for (std::string item; std::getline(list, item, ',');)
+        options.bauds.push_back(std::atol(item.c_str()));
+    } else if (key == "--log-level") {
+      options.log_level = value;
+    } else if (key == "--keep") {
+      options.keep = value;
+    } else if (key == "--zipfab") {
+      options.zipfab = value;
+    } else if (key == "--zipfabd") {
+      options.zipfabd = value;
+    } else {
+      std::cerr << "bench/daemon: unknown option " << key << " (see --help)\n";
+      std::exit(2);
+    }
+  }
+  if (options.runs < 1 || options.bauds.empty()) {
+    std::cerr << "bench/daemon: --runs must be at least 1 and --bauds must name a baud rate\n";
+    std::exit(2);
+  }
+  return options;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Options options = parse(argc, argv);
+  ::signal(SIGPIPE, SIG_IGN);
+  fs::path dir = options.keep;
+  if (dir.empty()) {
+    std::string pattern = (fs::temp_directory_path() / "zipfab-bench-daemon-XXXXXX").string();
+    if (!::mkdtemp(pattern.data())) {
+      std::cerr << "bench/daemon: cannot create a temporary directory\n";
+      return 1;
+    }
+    dir = pattern;
+  } else {
+    fs::create_directories(dir);
+  }
+
+  double load[3] = {0, 0, 0};
+  getloadavg(load, 3);
+  std::cout << fmt::format(
+      "bench/daemon: zipfabd {} with an in-process simulated prusa-mk4 (instant motion and "
+      "heating), {} runs each\nload average at start {:.2f} {:.2f} {:.2f} on {} CPUs; work "
+      "dir {}\n\n",
+      options.zipfabd.string(), options.runs, load[0], load[1], load[2],
+      std::thread::hardware_concurrency(), dir.string());
+
+  int code = 0;
+  bool first = true;
+  for (long baud : options.bauds) {
+    try {
+      const auto setup =
+          run_setup(options, baud, dir / fmt::format("baud-{}", baud), /*round_trips=*/first);
+      if (first) {
+        std::cout << "Control socket round trips (job paused for the mesh, daemon otherwise "
+                     "idle):\n";
+        print_header();
+        print_row("daemon.info, open connection", setup.info_ms);
+        print_row("printer.status, open connection", setup.status_ms);
+        print_row("connect + daemon.info + close", setup.connect_ms);
+        print_row("append 200 B + fsync in the state dir", setup.fsync_ms);
+        print_row("zipfab --help: process wall time (start-up)", setup.cli_help_ms);
+        print_row("/bin/true: process wall time (fork + exec)", setup.true_ms);
+        std::cout << "\n";
+      }
+      std::cout << fmt::format(
+          "Resume to the return move reaching the printer, sim baud {} (load at start {:.2f}); "
+          "goal < 50 ms:\n",
+          baud == 0 ? std::string("0 (no byte delay)") : std::to_string(baud),
+          setup.load_at_start[0]);
+      print_header();
+      print_row("zipfab resume --yes: to the return move", setup.cli_delay_ms, setup.cli_failure);
+      print_row("zipfab resume --yes: to the first resume line", setup.cli_first_line_ms);
+      print_row("zipfab resume --yes: process wall time", setup.cli_wall_ms);
+      print_row("job.resume call: to the return move", setup.direct_delay_ms);
+      print_row("job.resume call: to the first resume line", setup.direct_first_line_ms);
+      print_row("job.resume call: round trip", setup.direct_call_ms);
+      print_row("first resume line (M109) to the return move", setup.return_after_first_ms);
+      if (setup.cli_failures > 0)
+        std::cout << fmt::format("zipfab resume failed {} times; last: {}\n", setup.cli_failures,
+                                 setup.cli_failure);
+      if (setup.wrong_return_moves > 0)
+        std::cout << fmt::format("{} first moves did not go to the paused XY\n",
+                                 setup.wrong_return_moves);
+      const auto cli = Summary::of(setup.cli_delay_ms);
+      if (cli.count > 0)
+        std::cout << fmt::format("goal (median < 50 ms via zipfab resume): {} ({:.1f} ms)\n",
+                                 cli.median_ms < 50 ? "met" : "NOT MET", cli.median_ms);
+      std::cout << "\n";
+    } catch (const std::exception& error) {
+      std::cout << fmt::format("baud {}: FAILED: {}\n\n", baud, error.what());
+      code = 1;
+    }
+    first = false;
+  }
+  double end_load[3] = {0, 0, 0};
+  getloadavg(end_load, 3);
+  std::cout << fmt::format("load average at the end {:.2f} {:.2f} {:.2f}\n", end_load[0],
+                           end_load[1], end_load[2]);
+  if (options.keep.empty()) fs::remove_all(dir);
+  return code;
+}
