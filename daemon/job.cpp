@@ -210,11 +210,14 @@ void apply_event(Job& job, const Json& event) {
       }
       job.pause.reset();
       job.waiting_since_unix_s = 0;
+    } else if (type == "plate-done") {
+      take(event, "plate", job.plate);
+      take_progress();
     } else if (type == "done") {
       job.pause.reset();
       job.waiting_since_unix_s = 0;
     }
-    // preparing, ready, confirmed, resends, error, message, requested, plate-done, recovered:
+    // preparing, ready, confirmed, resends, error, message, requested, recovered:
     // only the state.
     job.status = *next;
     job.last_seq = std::max(job.last_seq, seq);

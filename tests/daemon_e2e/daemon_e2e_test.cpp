@@ -304,6 +304,41 @@ TEST(DaemonEndToEnd, AStopWhilePrintingParksThePlateAndItResumesAfterTheRestart)
   EXPECT_EQ(next, commands.size());
 }
 
+TEST(DaemonEndToEnd, AGcodeJobIsStreamedAsGivenWithItsMeshPause) {
+  DaemonFixture daemon("gcode-job");
+  const auto sliced = daemon.dir() / "sliced";
+  auto slice = run_zipfab(
+      "slice " + kArc + " --printer prusa-mk4 --material pla --mesh fiberglass-screen-0.3 -q -o " +
+      sliced.string());
+  ASSERT_EQ(slice.exit_code, 0) << slice.err;
+  const auto gcode = sliced / "tooth-arc-12.gcode";
+  daemon.start();
+  const long long id = submit(daemon, gcode.string());
+  auto job = daemon.wait_status(id, "paused");
+  EXPECT_EQ(job["kind"], "gcode");
+  EXPECT_EQ(job["pause_reason"], "mesh");
+  EXPECT_EQ(read_text(plate_gcode(daemon, id, 1)), read_text(gcode));
+  ASSERT_EQ(daemon.cli("resume --yes").exit_code, 0);
+  job = daemon.wait_status(id, "done");
+  EXPECT_EQ(job["progress"]["commands_acked"], file_commands(gcode).size());
+}
+
+TEST(DaemonEndToEnd, AMissingUsbPrinterFailsTheJobNamingTheSerialNumber) {
+  DaemonFixture daemon("usb-missing",
+                       "  - name: mk4\n"
+                       "    port: usb:ZIPFAB-NO-SUCH-SERIAL\n"
+                       "    profile: prusa-mk4\n"
+                       "    material: pla\n");
+  daemon.start();
+  const long long id = submit(daemon, kArc + " --printer mk4");
+  auto job = daemon.wait_status(id, "failed", std::chrono::seconds(60));
+  EXPECT_NE(job["message"].get<std::string>().find("ZIPFAB-NO-SUCH-SERIAL"), std::string::npos)
+      << job["message"];
+  auto status = daemon.call("printer.status", {{"printer", "mk4"}});
+  EXPECT_EQ(status["state"], "offline");
+  EXPECT_EQ(daemon.call("daemon.info")["printers"], 1);  // still serving
+}
+
 TEST(DaemonEndToEnd, TenSubscribersReceiveEveryEvent) {
   DaemonFixture daemon("subscribers");
   daemon.start();
