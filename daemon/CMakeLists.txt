@@ -1,0 +1,26 @@
+# The daemon's library (job model, journal, queue, control socket, printers) and zipfabd.
+pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+file(GLOB ZIPFAB_DAEMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(NOT ZIPFAB_DAEMON_SOURCES)
+  return()
+endif()
+add_library(zipfab_daemon STATIC ${ZIPFAB_DAEMON_SOURCES})
+target_link_libraries(zipfab_daemon PUBLIC zipfab_printer zipfab_geometry zipfab_profiles
+                                     nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
+                                     Boost::boost PkgConfig::SYSTEMD)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main/zipfabd_main.cpp)
+  add_executable(zipfabd main/zipfabd_main.cpp)
+  target_link_libraries(zipfabd PRIVATE zipfab_daemon CLI11::CLI11)
+  install(TARGETS zipfabd RUNTIME DESTINATION bin)
+endif()
+
+# systemd integration: the unit (ExecStart under the install prefix), the zipfab user
+# (sysusers.d) and an example configuration. The generated unit is build/daemon/systemd/.
+include(GNUInstallDirs)
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/systemd/zipfabd.service.in
+               ${CMAKE_CURRENT_BINARY_DIR}/systemd/zipfabd.service @ONLY)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/systemd/zipfabd.service
+        DESTINATION lib/systemd/system)
+install(FILES systemd/zipfab.sysusers DESTINATION lib/sysusers.d RENAME zipfab.conf)
+install(FILES systemd/zipfabd.yaml DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,0 +1,34 @@
+# zipfabd's configuration: copy to /etc/zipfab/zipfabd.yaml (the unit starts
+# `zipfabd --config /etc/zipfab/zipfabd.yaml`) and edit the printers.
+# Unknown keys are errors (zipfabd names the file, line and key and does not start).
+
+# The job journal (jobs/000001/...). The unit's StateDirectory=zipfab creates it.
+state_dir: /var/lib/zipfab
+# The control socket (mode 0660). The unit's RuntimeDirectory=zipfab creates /run/zipfab.
+socket: /run/zipfab/zipfabd.sock
+# Group of the socket; only root, the daemon's user and members of this group may connect.
+# "" = the daemon's own group.
+group: zipfab
+# trace | debug | info | warn | error
+log_level: info
+
+printers:
+  # A real printer on USB. Prefer a stable path: /dev/serial/by-id/usb-..., or usb:<serial
+  # number> (`zipfab ports` lists both), over /dev/ttyACM0, which can change at replug.
+  # - name: mk4
+  #   port: /dev/serial/by-id/usb-Prusa_Research__prusa3d.com__Original_Prusa_MK4_XXXXXXXX-if00
+  #   profile: prusa-mk4
+  #   material: pla
+  #   mesh: fiberglass-screen-0.3      # default mesh of STL jobs (zipfab submit --mesh)
+  #   set: [layer_height=0.2]          # key=value settings applied to every job
+
+  # The built-in simulated printer: zipfabd starts zipfab-sim on a pty. Try the queue, the
+  # mesh pause and `zipfab tui` without hardware.
+  - name: sim
+    port: sim
+    profile: generic-marlin
+    material: pla
+    mesh: fiberglass-screen-0.3
+    sim:
+      time_scale: 0.05       # real seconds per simulated second of motion
+      heat_time_scale: 0.05  # real seconds per simulated second of heating
