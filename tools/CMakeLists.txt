@@ -6,6 +6,11 @@ target_link_libraries(zipfab PRIVATE zipfab_printer zipfab_geometry zipfab_profi
 if(TARGET zipfab_printer_sim)
   target_link_libraries(zipfab PRIVATE zipfab_printer_sim)
 endif()
+# The control-socket client (zipfab submit, status, resume, tui, ...) and the TUI's curses.
+pkg_check_modules(NCURSES REQUIRED IMPORTED_TARGET ncursesw)
+if(TARGET zipfab_daemon)
+  target_link_libraries(zipfab PRIVATE zipfab_daemon PkgConfig::NCURSES)
+endif()
 install(TARGETS zipfab RUNTIME DESTINATION bin)
 
 # The simulated printer executable, when its library exists.

@@ -25,5 +25,15 @@ void add_stream_command(CLI::App& app, CommandBody& body);
 void add_ports_command(CLI::App& app, CommandBody& body);
 void add_embed_command(CLI::App& app, CommandBody& body);
 void add_design_command(CLI::App& app, CommandBody& body);
+// The operator's commands for zipfabd (its control socket).
+void add_submit_command(CLI::App& app, CommandBody& body);
+void add_status_command(CLI::App& app, CommandBody& body);
+void add_resume_command(CLI::App& app, CommandBody& body);
+void add_pause_command(CLI::App& app, CommandBody& body);
+void add_cancel_command(CLI::App& app, CommandBody& body);
+void add_jobs_command(CLI::App& app, CommandBody& body);
+void add_log_command(CLI::App& app, CommandBody& body);
+void add_printers_command(CLI::App& app, CommandBody& body);
+void add_tui_command(CLI::App& app, CommandBody& body);
 
 }  // namespace zipfab::cli

@@ -18,6 +18,15 @@ int main(int argc, char** argv) {
   add_ports_command(app, body);
   add_embed_command(app, body);
   add_design_command(app, body);
+  add_submit_command(app, body);
+  add_status_command(app, body);
+  add_resume_command(app, body);
+  add_pause_command(app, body);
+  add_cancel_command(app, body);
+  add_jobs_command(app, body);
+  add_log_command(app, body);
+  add_printers_command(app, body);
+  add_tui_command(app, body);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
