@@ -615,6 +615,7 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
     if (fraction > 0.01 && fraction < 1) eta = std::round(printing_s * (1 - fraction) / fraction);
     job = {{"id", j.id},
            {"name", j.name},
+           {"mesh", mesh_of(*entry)},
            {"status", std::string(to_string(j.status))},
            {"pause_reason", j.pause ? nlohmann::json(std::string(to_string(j.pause->reason)))
                                     : nlohmann::json(nullptr)},
@@ -660,8 +661,40 @@ nlohmann::json Daemon::printer_status(const RpcCall& call) {
   return printer_status_of(printer_param(call, true));
 }
 
-nlohmann::json Daemon::job_json(const JobEntry& entry) const {
-  return entry.job.to_json();
+const std::string& Daemon::mesh_of(JobEntry& entry) {
+  if (!entry.mesh && !entry.job.plates.empty()) {
+    entry.mesh = "";
+    try {
+      const auto settings =
+          JobPreparer::plate_settings(entry.journal->dir() / entry.job.plates.front().manifest);
+      if (settings.get_bool("mesh_embed")) entry.mesh = settings.get_string("mesh_name");
+    } catch (const std::exception& error) {
+      spdlog::warn("job {}: {}", entry.job.id, error.what());
+    }
+  }
+  static const std::string none;
+  return entry.mesh ? *entry.mesh : none;
+}
+
+nlohmann::json Daemon::job_json(JobEntry& entry) {
+  auto out = entry.job.to_json();
+  out["mesh"] = mesh_of(entry);
+  // Between layer events the streamer knows better how far the plate is.
+  if (entry.streaming && entry.job.status == JobStatus::printing) {
+    const auto live = sessions_.at(entry.job.printer)->snapshot();
+    auto& progress = out["progress"];
+    if (live.commands_acked > progress.value("commands_acked", std::uint64_t{0})) {
+      progress["commands_acked"] = live.commands_acked;
+      progress["last_acked_line"] = live.last_acked_file_line;
+      progress["last_acked_layer"] = live.last_acked_layer;
+      const auto total = progress.value("commands_total", std::uint64_t{0});
+      if (total > 0)
+        progress["percent"] = std::floor(static_cast<double>(live.commands_acked) * 1000.0 /
+                                         static_cast<double>(total)) /
+                              10.0;
+    }
+  }
+  return out;
 }
 
 Daemon::JobEntry& Daemon::job_param(const RpcCall& call) {
@@ -795,7 +828,7 @@ nlohmann::json Daemon::job_list(const RpcCall& call) {
   if (auto it = call.params.find("active"); it != call.params.end() && it->is_boolean())
     active_only = it->get<bool>();
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& [id, entry] : jobs_) {
+  for (auto& [id, entry] : jobs_) {
     if (!printer.empty() && entry.job.printer != printer) continue;
     if (active_only && is_final(entry.job.status)) continue;
     list.push_back(job_json(entry));

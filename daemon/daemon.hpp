@@ -47,7 +47,8 @@ class Daemon : public PrinterSessionListener {
     std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
     printer::PrintJobState last_link;  // resend counters of the last "resends" event
     std::chrono::steady_clock::time_point printing_since{};
-    double printing_s = 0;  // time spent printing on the current plate (for the ETA)
+    double printing_s = 0;            // time spent printing on the current plate (for the ETA)
+    std::optional<std::string> mesh;  // the mesh profile the plates were sliced with ("" none)
   };
 
   // Start-up.
@@ -89,7 +90,8 @@ class Daemon : public PrinterSessionListener {
   nlohmann::json job_cancel(const RpcCall& call);
   JobEntry& job_param(const RpcCall& call);  // "job", else the active job of "printer"
   std::string printer_param(const RpcCall& call, bool required);
-  nlohmann::json job_json(const JobEntry& entry) const;
+  nlohmann::json job_json(JobEntry& entry);
+  const std::string& mesh_of(JobEntry& entry);
 
   // Stopping.
   void begin_stop();

@@ -8,6 +8,7 @@
 
 #include "tools/zipfab/commands.hpp"
 #include "tools/zipfab/daemon_command.hpp"
+#include "tools/zipfab/job_follow.hpp"
 #include "tools/zipfab/operator_text.hpp"
 #include "tools/zipfab/status_watch.hpp"
 
@@ -25,6 +26,8 @@ struct SubmitOptions {
   std::vector<std::string> set;
   std::string kind;
   bool watch = false;
+  bool follow = false;
+  bool yes = false;
   bool upload = false;
 };
 
@@ -87,13 +90,14 @@ int submit(const SubmitOptions& options) {
 
   auto client = connect_daemon(options.socket);
   // Subscribed first, --watch sees the job's every event from "submitted" on.
-  if (options.watch) client->subscribe();
+  if (options.watch || options.follow) client->subscribe();
   auto job = client->call("job.submit", params).at("job");
   long long id = json_integer(job, "id");
   std::cout << fmt::format("job {} {} on {} ({}, {})\n", id, json_text(job, "status"),
                            json_text(job, "printer"), json_text(job, "input"),
                            json_text(job, "kind"))
             << std::flush;
+  if (options.follow) return JobFollow(*client, id, options.yes).run();
   if (!options.watch) return exit_ok;
   return StatusWatch(*client, {json_text(job, "printer"), id, false, true}).run();
 }
@@ -115,6 +119,11 @@ void add_submit_command(CLI::App& app, CommandBody& body) {
   command->add_option("--kind", options->kind, "design | stl | gcode (default: by extension)")
       ->check(CLI::IsMember({"design", "stl", "gcode"}));
   command->add_flag("--watch", options->watch, "Then follow the job like `status --watch`");
+  command->add_flag("--follow", options->follow,
+                    "Then show the job's progress and ask at each mesh pause and bed clear until "
+                    "it ends; print the journal's summary");
+  command->add_flag("-y,--yes", options->yes,
+                    "With --follow: confirm every pause and bed clear without asking");
   command->add_flag("--upload", options->upload,
                     "Send the file's content instead of its path (when zipfabd cannot read it)");
   add_socket_option(command, options->socket);

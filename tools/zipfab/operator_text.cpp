@@ -149,6 +149,8 @@ std::string user_text(const Json& user) {
 }
 
 std::string mesh_name(const Json& job) {
+  // zipfabd names the mesh the plates were sliced with; older replies only the job's option.
+  if (auto name = text(job, "mesh"); !name.empty()) return name;
   return text(member(job, "options"), "mesh");
 }
 

@@ -29,7 +29,8 @@ std::string local_clock_text(const nlohmann::json& utc_time);
 // {uid, name, ...} → "alice (uid 1000)".
 std::string user_text(const nlohmann::json& user);
 
-// The mesh a job pauses for: its options.mesh (job.get result); "" when unknown.
+// The mesh a job pauses for: its "mesh" (the plates' mesh profile), else options.mesh (job.get
+// result); "" when unknown.
 std::string mesh_name(const nlohmann::json& job);
 
 // A printer.status job (or job.get result) is waiting for the operator: the confirmation it
