@@ -443,6 +443,13 @@ void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent&
   auto it = jobs_.find(id);
   if (it == jobs_.end() || is_final(it->second.job.status)) return;
   auto& entry = it->second;
+  // Silence while parked for the mesh: the recorded pause stays what a resume needs; the
+  // streamer goes back to it by itself when the printer answers again.
+  if (entry.job.status == JobStatus::paused &&
+      event.reason == printer::PauseReason::not_responding) {
+    record(entry, "message", entry.job.status, {{"plate", plate}, {"message", event.message}});
+    return;
+  }
   entry.journal->sync_progress();
   entry.job.waiting_since_unix_s = unix_now_s();
   record(entry, "paused", JobStatus::paused,

@@ -99,8 +99,9 @@ TEST(TuiTmux, TheMeshBannerIsConfirmedOnlyByMThenY) {
   daemon.wait_status(id, "paused");
 
   TmuxTui tui(daemon);
-  ASSERT_TRUE(tui.wait_for("LAY THE MESH fiberglass-screen-0.3 OVER THE PART")) << tui.screen();
-  EXPECT_NE(tui.screen().find("press M to confirm mesh placed"), std::string::npos);
+  ASSERT_TRUE(tui.wait_for("LAY THE MESH fiberglass window screen 0.3 mm OVER THE PART"))
+      << tui.screen();
+  EXPECT_NE(tui.screen().find("press M to confirm"), std::string::npos);
   EXPECT_NE(tui.screen().find("p pause  r resume  c cancel  q quit"), std::string::npos);
 
   // Unrelated keys and r (a mesh pause is not resumed with r) confirm nothing.
