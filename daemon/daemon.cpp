@@ -468,7 +468,8 @@ void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent&
           {"feed_mm_s", event.recorded.feed_mm_s},
           {"reheat_c", event.reheat_c},
           {"marker_line", event.marker_file_line},
-          {"last_acked_line", event.last_acked_file_line}});
+          {"last_acked_line", event.last_acked_file_line},
+          {"commands_acked", sessions_.at(entry.job.printer)->snapshot().commands_acked}});
 }
 
 void Daemon::on_plate_message(long long id, int plate, const std::string& text) {
@@ -638,7 +639,7 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
            {"layers", plate ? plate->layers : 0},
            {"commands_acked", acked},
            {"commands", plate ? plate->commands : 0},
-           {"percent", std::round(fraction * 1000) / 10},
+           {"percent", std::floor(fraction * 1000) / 10},
            {"eta_s", eta},
            {"last_acked_line", line}};
   }

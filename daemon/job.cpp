@@ -146,6 +146,10 @@ void apply_event(Job& job, const Json& event) {
       take(event, "plate", job.plate);
       job.pause.reset();
       job.waiting_since_unix_s = time_s;
+      // The plate that waits has not started: no progress yet.
+      job.last_acked_line = 0;
+      job.last_acked_layer = -1;
+      job.commands_acked = 0;
     } else if (type == "started") {
       take(event, "plate", job.plate);
       job.pause.reset();
