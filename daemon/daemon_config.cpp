@@ -200,8 +200,9 @@ class Parser {
     printer.line_in_file = line(node);
     if (!node.IsMap())
       throw error(node, prefix, "expected a mapping with name, port, profile and material");
-    auto keys = check_keys(node, prefix,
-                           {"name", "port", "profile", "material", "mesh", "window", "set", "sim"});
+    auto keys = check_keys(
+        node, prefix,
+        {"name", "port", "profile", "material", "mesh", "window", "set", "sim", "reply_timeout_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     for (const char* required : {"name", "port", "profile", "material"})
       if (!keys.contains(required)) throw error(node, key(required), "required, but missing");
@@ -237,6 +238,12 @@ class Parser {
         throw error(keys["window"], key("window"),
                     fmt::format("'{}' is not auto, ping-pong or credit", printer.window));
     }
+    if (keys.contains("reply_timeout_s")) {
+      printer.reply_timeout_s = non_negative(keys["reply_timeout_s"], key("reply_timeout_s"));
+      if (printer.reply_timeout_s < 0.1)
+        throw error(keys["reply_timeout_s"], key("reply_timeout_s"),
+                    fmt::format("{} s is too short (at least 0.1 s)", printer.reply_timeout_s));
+    }
     if (keys.contains("set")) {
       const YAML::Node& list = keys["set"];
       if (!list.IsSequence() && !list.IsNull())
@@ -264,7 +271,7 @@ class Parser {
   void parse_sim(const YAML::Node& node, const std::string& prefix, SimConfig& sim) {
     auto keys = check_keys(node, prefix,
                            {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "seed",
-                            "baud", "program"});
+                            "baud", "program", "stall_at_line", "stall_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     if (keys.contains("time_scale"))
       sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
@@ -285,6 +292,10 @@ class Parser {
         throw error(keys["baud"], key("baud"), fmt::format("{} is not a baud rate", baud));
       sim.baud = static_cast<long>(baud);
     }
+    if (keys.contains("stall_at_line"))
+      sim.stall_at_line =
+          static_cast<std::int64_t>(count_value(keys["stall_at_line"], key("stall_at_line")));
+    if (keys.contains("stall_s")) sim.stall_s = non_negative(keys["stall_s"], key("stall_s"));
     if (keys.contains("program")) {
       sim.program = keys["program"].IsNull() ? "" : string_value(keys["program"], key("program"));
       if (sim.program.find('/') != std::string::npos) sim.program = resolve(sim.program);

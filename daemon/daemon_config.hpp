@@ -16,8 +16,10 @@ struct SimConfig {
   bool advanced_ok = false;
   double corrupt_rate = 0;
   std::uint64_t seed = 1;
-  long baud = 0;        // 0: no byte delay
-  std::string program;  // zipfab-sim; "" = beside the zipfabd executable, then PATH
+  long baud = 0;                    // 0: no byte delay
+  std::int64_t stall_at_line = -1;  // >= 0: stop answering when this line arrives ...
+  double stall_s = 5;               // ... for this long (a printer that does not respond)
+  std::string program;              // zipfab-sim; "" = beside the zipfabd executable, then PATH
 };
 
 struct PrinterConfig {
@@ -30,7 +32,8 @@ struct PrinterConfig {
   std::string mesh;                    // default mesh profile for STL jobs ("" = none)
   std::vector<std::string> overrides;  // key=value settings
   std::string window = "auto";         // auto | ping-pong | credit
-  SimConfig sim;                       // when port is "sim"
+  double reply_timeout_s = 0;  // silence before an M105 probe and between probes; 0: 6 s / 4 s
+  SimConfig sim;               // when port is "sim"
   int line_in_file = 0;
 };
 

@@ -128,6 +128,10 @@ void PrinterSession::stream(PlateRun run) {
     auto options = printer::StreamerOptions::from_settings(settings);
     if (config_.window == "ping-pong") options.window = printer::WindowMode::ping_pong;
     if (config_.window == "credit") options.window = printer::WindowMode::credit;
+    if (config_.reply_timeout_s > 0) {
+      options.reply_timeout_s = config_.reply_timeout_s;
+      options.probe_timeout_s = config_.reply_timeout_s;
+    }
 
     printer::Link* link = nullptr;
     {

@@ -93,6 +93,12 @@ std::filesystem::path SimProcess::ensure_running() {
       fmt::format("{}", config_.seed),
   };
   if (config_.advanced_ok) args.push_back("--advanced-ok");
+  if (config_.stall_at_line >= 0) {
+    args.push_back("--stall-at-line");
+    args.push_back(fmt::format("{}", config_.stall_at_line));
+    args.push_back("--stall-s");
+    args.push_back(fmt::format("{}", config_.stall_s));
+  }
   if (config_.corrupt_rate > 0) {
     args.push_back("--corrupt-rate");
     args.push_back(fmt::format("{}", config_.corrupt_rate));

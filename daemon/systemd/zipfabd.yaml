@@ -21,6 +21,7 @@ printers:
   #   material: pla
   #   mesh: fiberglass-screen-0.3      # default mesh of STL jobs (zipfab submit --mesh)
   #   set: [layer_height=0.2]          # key=value settings applied to every job
+  #   reply_timeout_s: 6               # silence before an M105 probe (and between probes)
 
   # The built-in simulated printer: zipfabd starts zipfab-sim on a pty. Try the queue, the
   # mesh pause and `zipfab tui` without hardware.

@@ -227,3 +227,16 @@ TEST(DaemonConfig, YamlSyntaxErrorNamesItsLine) {
   EXPECT_EQ(error_of("printers:\n  - name: mk4: 2\n"),
             "/etc/zipfab/zipfabd.yaml:2: not valid YAML: illegal map value");
 }
+
+TEST(DaemonConfig, ReplyTimeoutAndSimulatedSilence) {
+  const std::string f = "/etc/zipfab/zipfabd.yaml:";
+  auto config = DaemonConfig::parse(
+      one_sim("    reply_timeout_s: 0.5\n    sim: {stall_at_line: 400, stall_s: 3}\n"),
+      "/etc/zipfab/zipfabd.yaml");
+  EXPECT_DOUBLE_EQ(config.printers[0].reply_timeout_s, 0.5);
+  EXPECT_EQ(config.printers[0].sim.stall_at_line, 400);
+  EXPECT_DOUBLE_EQ(config.printers[0].sim.stall_s, 3);
+  EXPECT_EQ(DaemonConfig::parse(one_sim(""), "x.yaml").printers[0].reply_timeout_s, 0);
+  EXPECT_EQ(error_of(one_sim("    reply_timeout_s: 0.01\n")),
+            f + "6: key 'printers[0].reply_timeout_s': 0.01 s is too short (at least 0.1 s)");
+}

@@ -339,6 +339,54 @@ TEST(DaemonEndToEnd, AMissingUsbPrinterFailsTheJobNamingTheSerialNumber) {
   EXPECT_EQ(daemon.call("daemon.info")["printers"], 1);  // still serving
 }
 
+TEST(DaemonEndToEnd, APrinterThatStopsAnsweringPausesUntilTheOperatorResumes) {
+  // The simulator goes silent for 3 s at line 400; the daemon probes after 0.5 s of silence.
+  DaemonFixture daemon("not-responding",
+                       "  - name: sim1\n"
+                       "    port: sim\n"
+                       "    profile: prusa-mk4\n"
+                       "    material: pla\n"
+                       "    window: ping-pong\n"
+                       "    reply_timeout_s: 0.5\n"
+                       "    sim: {time_scale: 0, heat_time_scale: 0, stall_at_line: 400, "
+                       "stall_s: 3}\n");
+  daemon.start();
+  const long long id = submit(daemon, kArc + " --printer sim1");
+  auto job = daemon.wait_status(id, "paused", std::chrono::seconds(30));
+  EXPECT_EQ(job["pause_reason"], "printer-not-responding");
+  // The wrong confirmation is refused; "resume" is what it takes.
+  try {
+    daemon.call("job.resume", {{"job", id}, {"confirm", "mesh-placed"}});
+    ADD_FAILURE() << "mesh-placed accepted for a printer that does not respond";
+  } catch (const daemon::RpcError& error) {
+    EXPECT_EQ(error.code(), daemon::rpc_code::wrong_state);
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(3));  // the printer answers again
+  auto resumed = daemon.cli("resume " + std::to_string(id) + " --yes");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  daemon.wait_status(id, "done");
+  const auto events = daemon.events(id);
+  const std::vector<std::string> expected = {"submitted", "preparing",  "prepared",
+                                             "started",   "paused",     "confirmed",
+                                             "resumed",   "plate-done", "done"};
+  EXPECT_EQ(milestones(events), expected);
+  for (const auto& event : events) {
+    if (event["event"] == "confirmed") {
+      EXPECT_EQ(event["kind"], "resume");
+    }
+  }
+  // Nothing was lost or doubled across the silence.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto commands = file_commands(plate_gcode(daemon, id, 1));
+  std::vector<std::string> executed;
+  for (const auto& record : read_trace(daemon.sim_trace()))
+    if (record["type"] == "cmd") executed.push_back(record["cmd"]);
+  std::size_t next = 0;
+  for (const auto& cmd : executed)
+    if (next < commands.size() && cmd == commands[next].text) ++next;
+  EXPECT_EQ(next, commands.size());
+}
+
 TEST(DaemonEndToEnd, TenSubscribersReceiveEveryEvent) {
   DaemonFixture daemon("subscribers");
   daemon.start();
