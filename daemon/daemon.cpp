@@ -90,14 +90,11 @@ Daemon::~Daemon() {
 // ---- start-up ---------------------------------------------------------------------------------
 
 void Daemon::validate(const DaemonConfig& config) {
-  const profiles::ProfileLoader loader;
   for (const auto& printer : config.printers) {
     const auto where = fmt::format("{}:{}: printer {}", config.source.string(),
                                    printer.line_in_file, printer.name);
     try {
-      loader.resolve("printer", printer.profile);
-      loader.resolve("material", printer.material);
-      if (!printer.mesh.empty()) loader.resolve("mesh", printer.mesh);
+      // Loading them is the check: every profile found and valid, and their layering.
       JobPreparer::settings_for(nlohmann::json::object(), printer);
     } catch (const InputError& error) {
       throw InputError(fmt::format("{}: {}", where, error.what()));
@@ -443,13 +440,6 @@ void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent&
   auto it = jobs_.find(id);
   if (it == jobs_.end() || is_final(it->second.job.status)) return;
   auto& entry = it->second;
-  // Silence while parked for the mesh: the recorded pause stays what a resume needs; the
-  // streamer goes back to it by itself when the printer answers again.
-  if (entry.job.status == JobStatus::paused &&
-      event.reason == printer::PauseReason::not_responding) {
-    record(entry, "message", entry.job.status, {{"plate", plate}, {"message", event.message}});
-    return;
-  }
   entry.journal->sync_progress();
   entry.job.waiting_since_unix_s = unix_now_s();
   record(entry, "paused", JobStatus::paused,
@@ -619,6 +609,7 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
     double printing_s = entry->printing_s;
     if (j.status == JobStatus::printing)
       printing_s += std::chrono::duration<double>(Clock::now() - entry->printing_since).count();
+    const auto confirm = confirmation_needed(j.status, j.pause_reason());
     nlohmann::json eta = nullptr;
     if (fraction > 0.01 && fraction < 1) eta = std::round(printing_s * (1 - fraction) / fraction);
     job = {{"id", j.id},
@@ -629,10 +620,8 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
                                     : nlohmann::json(nullptr)},
            {"pause_message", j.pause ? j.pause->message : j.message},
            {"message", j.message},
-           {"confirm", confirmation_needed(j.status, j.pause_reason())
-                           ? nlohmann::json(std::string(
-                                 to_string(*confirmation_needed(j.status, j.pause_reason()))))
-                           : nlohmann::json(nullptr)},
+           {"confirm",
+            confirm ? nlohmann::json(std::string(to_string(*confirm))) : nlohmann::json(nullptr)},
            {"plate", j.plate},
            {"plates", j.plates.size()},
            {"layer", layer},
@@ -736,7 +725,6 @@ Daemon::JobEntry& Daemon::job_param(const RpcCall& call) {
 
 nlohmann::json Daemon::job_submit(const RpcCall& call) {
   const std::string printer = printer_param(call, true);
-  const auto& printer_config = *config_.printer(printer);
   std::string path = param_string(call, "path", false);
   std::string file_name = param_string(call, "file_name", false);
   std::string content;
@@ -825,7 +813,6 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
           {"source", path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path)},
           {"user", call.peer.to_json()},
           {"options", options}});
-  (void)printer_config;
   prepare(job_entry);
   return {{"job", job_json(job_entry)}};
 }

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string_view>
 
+#include "profiles/closest_name.hpp"
 #include "profiles/input_error.hpp"
 
 namespace zipfab::daemon {
@@ -19,29 +20,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Edit distance, to suggest the key that was meant (as the profile loader does).
-std::size_t distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string suggestion(std::string_view key, const std::vector<std::string_view>& known) {
-  std::string_view best;
-  std::size_t best_distance = 4;
-  for (auto name : known) {
-    auto d = distance(key, name);
-    if (d < best_distance) best_distance = d, best = name;
-  }
+  const std::string best = profiles::closest_name(key, known);
   return best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
 }
 

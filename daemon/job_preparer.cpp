@@ -126,10 +126,7 @@ std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
   manifest["input_sha256"] = printer::Sha256::file_hex(input);
   manifest["layer_count"] = scan.layers;
   manifest["gcode_lines"] = scan.file_lines;
-  nlohmann::json values = nlohmann::json::object();
-  for (const auto& [key, entry] : settings.entries())
-    values[std::string(key)] = profiles::Settings::value_text(entry);
-  manifest["settings"] = std::move(values);
+  manifest["settings"] = printer::PrintManifest::settings_json(settings);
   const std::string manifest_name = printer::PrintManifest::file_name(stem);
   out.write_text(manifest_name, manifest.dump(2) + "\n");
 
@@ -183,11 +180,7 @@ profiles::Settings JobPreparer::plate_settings(const std::filesystem::path& mani
   const auto manifest = nlohmann::json::parse(in, nullptr, false);
   if (manifest.is_discarded() || !manifest.contains("settings"))
     throw std::runtime_error(manifest_path.string() + ": not a plate manifest");
-  auto settings = profiles::Settings::defaults();
-  for (const auto& [key, value] : manifest["settings"].items()) {
-    settings.set_from_text(key, value.get<std::string>(), manifest_path.string());
-  }
-  return settings;
+  return printer::PrintManifest::settings_from(manifest, manifest_path.string());
 }
 
 }  // namespace zipfab::daemon

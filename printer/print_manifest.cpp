@@ -57,11 +57,23 @@ nlohmann::json PrintManifest::make(const geometry::LayerStack& stack,
       summary.has_extrusion ? box_json(summary.extrusion_box) : nlohmann::json(nullptr);
   out["part_box"] = box_json(stack.part_box);
   out["gcode_lines"] = summary.lines;
+  out["settings"] = settings_json(settings);
+  return out;
+}
+
+nlohmann::json PrintManifest::settings_json(const profiles::Settings& settings) {
   nlohmann::json values = nlohmann::json::object();
   for (const auto& [key, entry] : settings.entries())
     values[key] = profiles::Settings::value_text(entry);
-  out["settings"] = std::move(values);
-  return out;
+  return values;
+}
+
+profiles::Settings PrintManifest::settings_from(const nlohmann::json& manifest,
+                                                const std::string& where) {
+  auto settings = profiles::Settings::defaults();
+  for (const auto& [key, value] : manifest.at("settings").items())
+    settings.set_from_text(key, value.get<std::string>(), where);
+  return settings;
 }
 
 std::string PrintManifest::file_name(std::string_view stem) {

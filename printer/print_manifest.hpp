@@ -28,6 +28,12 @@ struct PrintManifest {
                              const GcodeSummary& summary, std::string_view input_sha256,
                              std::string_view gcode_file_name);
 
+  // The "settings" object: every setting's text value, as in a YAML profile.
+  static nlohmann::json settings_json(const profiles::Settings& settings);
+  // The settings a manifest was written with (its "settings" object over the defaults); errors
+  // name `where`.
+  static profiles::Settings settings_from(const nlohmann::json& manifest, const std::string& where);
+
   // "<stem>.manifest.json"
   static std::string file_name(std::string_view stem);
 };

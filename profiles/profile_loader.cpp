@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "profiles/closest_name.hpp"
 #include "profiles/settings_table.hpp"
 
 namespace zipfab::profiles {
@@ -14,29 +15,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// Edit distance, to suggest the key that was meant.
-std::size_t distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string suggestion(std::string_view key) {
-  std::string_view best;
-  std::size_t best_distance = 4;
-  for (const auto& def : settings_table()) {
-    auto d = distance(key, def.name);
-    if (d < best_distance) best_distance = d, best = def.name;
-  }
+  std::vector<std::string_view> names;
+  for (const auto& def : settings_table()) names.push_back(def.name);
+  const std::string best = closest_name(key, names);
   return best.empty() ? "" : fmt::format(" (did you mean `{}`?)", best);
 }
 
