@@ -508,9 +508,10 @@ void Streamer::handle_line(const std::string& line) {
     last_heard_ = now;
     probes_sent_ = 0;
     if (stalled_) {
-      if (options_.resume_when_responding) {
+      if (options_.resume_when_responding || (phase_ == Phase::paused && !restoring_)) {
         stalled_ = false;
-        message("the printer answers again: resuming");
+        message(phase_ == Phase::paused ? "the printer answers again (still paused)"
+                                        : "the printer answers again: resuming");
         if (phase_ == Phase::paused || restoring_) {
           set_state(JobState::paused, pause_reason_, pause_event_.message);
         } else {
@@ -803,6 +804,12 @@ void Streamer::check_timers(Clock::time_point now) {
 
 void Streamer::stall(const std::string& why) {
   stalled_ = true;
+  // Parked, nothing waits to be sent: the pause the operator answers stays the one that matters
+  // (its resume() resumes it), and the stall ends when the printer answers again.
+  if (phase_ == Phase::paused && !restoring_) {
+    message(why + " while paused; " + where());
+    return;
+  }
   set_state(JobState::paused, PauseReason::not_responding,
             why + "; nothing is lost, " + where() + "; resume when it answers");
   message(job_.message);
@@ -830,9 +837,10 @@ void Streamer::handle_requests() {
     begin_pause(PauseReason::operator_request, job_.last_acked_layer, 0, 0);
   }
   if (want_resume_.exchange(false)) {
-    if (stalled_) {
+    if (stalled_ && phase_ != Phase::paused) {
       end_stall();
     } else if (phase_ == Phase::paused) {
+      if (stalled_) end_stall();  // silent while parked: the operator answered the pause
       begin_resume();
     } else if (firmware_waits_user_ || prompt_open_) {
       if (firmware_.capability("EMERGENCY_PARSER")) {

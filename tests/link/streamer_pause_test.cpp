@@ -350,5 +350,87 @@ TEST(StreamerPause, FileM0WaitsForResume) {
   }
 }
 
+// Waits (up to 20 s) until `ready` holds; false on timeout.
+bool wait_until(const std::function<bool()>& ready) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (!ready()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+TEST(StreamerPause, APrinterSilentWhileParkedKeepsTheMeshPauseAndItsResume) {
+  auto dir = test_dir("pause-silent");
+  GcodeShape shape;
+  shape.commands = 600;
+  shape.layers = 6;
+  shape.pause_after_layer = 1;
+  auto gcode = make_gcode(dir / "part.gcode", shape);
+  auto settings = profiles::Settings::defaults();
+  printer::sim::SimOptions sim;
+  sim.baud = 0;
+  sim.autoreport_temp = false;  // the paused streamer polls M105: a line that can go unanswered
+  auto options = fast_options(settings);
+  options.probe_attempts = 2;
+  options.paused_poll_s = 0.2;
+  options.resume_when_responding = false;  // as in zipfabd: only the operator resumes
+
+  // A first print finds the line number of the first poll while parked.
+  RecordingObserver first_observer;
+  auto first = stream_to_sim(sim, settings, options, gcode, &first_observer,
+                             [&](printer::Streamer& streamer) {
+                               if (!wait_until([&] { return !first_observer.pauses().empty(); })) {
+                                 ADD_FAILURE() << "no mesh pause";
+                                 streamer.cancel();  // end the print so that the test ends
+                                 return;
+                               }
+                               std::this_thread::sleep_for(std::chrono::milliseconds(600));
+                               streamer.resume();
+                             });
+  ASSERT_EQ(first.job.state, JobState::done) << first.job.message;
+  std::int64_t poll_line = -1;
+  bool parked = false;
+  for (const auto& entry : first.trace) {
+    if (entry.command.rfind("M117", 0) == 0) parked = true;  // the park's LCD message
+    if (parked && entry.command == "M105" && entry.line_number) {
+      poll_line = *entry.line_number;
+      break;
+    }
+  }
+  ASSERT_GT(poll_line, 0);
+
+  // The same print; the printer goes silent for 1.5 s at that poll.
+  sim.stall_at_line = poll_line;
+  sim.stall_s = 1.5;
+  RecordingObserver observer;
+  auto has_message = [&](const std::string& text) {
+    for (const auto& message : observer.messages())
+      if (message.find(text) != std::string::npos) return true;
+    return false;
+  };
+  auto run =
+      stream_to_sim(sim, settings, options, gcode, &observer, [&](printer::Streamer& streamer) {
+        if (!wait_until([&] { return has_message("while paused"); }) ||
+            !wait_until([&] { return has_message("still paused"); })) {
+          ADD_FAILURE() << "the silence while parked was not reported as such";
+          streamer.cancel();  // end the print so that the test ends
+          return;
+        }
+        EXPECT_EQ(streamer.snapshot().state, JobState::paused);
+        EXPECT_EQ(streamer.snapshot().pause_reason, PauseReason::mesh);
+        streamer.resume();  // the operator's answer to the mesh pause
+      });
+  EXPECT_EQ(run.job.state, JobState::done) << run.job.message;
+  // One pause for the operator: the mesh; the silence was only reported.
+  ASSERT_EQ(observer.pauses().size(), 1u);
+  EXPECT_EQ(observer.pauses()[0].reason, PauseReason::mesh);
+  // Every file command ran, in order.
+  std::size_t next = 0;
+  for (const auto& entry : run.trace)
+    if (next < gcode.commands.size() && entry.command == gcode.commands[next].text) ++next;
+  EXPECT_EQ(next, gcode.commands.size());
+}
+
 }  // namespace
 }  // namespace zipfab::test
