@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "printer/line_protocol.hpp"
 #include "tests/link/streamer_test_support.hpp"
@@ -94,9 +95,25 @@ TEST_P(StreamerFaultTest, DisconnectInterruptsWithLastAcknowledgedLine) {
   ASSERT_NE(last, nullptr);
   EXPECT_LE(*last->line_number, 1199);
   EXPECT_GE(*last->line_number, 1199 - 4);
-  const auto& expected = file_command_for(file, *last, run);
-  EXPECT_EQ(run.job.last_acked_file_line, expected.file_line);
+  // A pulled cable loses the replies still in flight (seen in CI: the "ok" of the last
+  // executed line never reached the host). So the host's last acknowledged line is one the
+  // printer executed, among the last few before the disconnect, never one it did not execute.
+  // The k-th numbered command the printer executed is the k-th command of the file.
+  std::size_t executed = 0;
+  for (const auto& entry : run.trace) {
+    if (entry.line_number && !is_handshake_command(entry.command)) ++executed;
+    if (&entry == last) break;
+  }
+  std::optional<std::size_t> acked;
+  for (std::size_t k = 0; k < executed; ++k) {
+    if (file.commands.at(k).file_line == run.job.last_acked_file_line) acked = k;
+  }
+  ASSERT_TRUE(acked.has_value()) << "last acknowledged file line " << run.job.last_acked_file_line
+                                 << " was not executed before the disconnect";
+  EXPECT_LE(executed - 1 - *acked, 4U);
+  const auto& expected = file.commands.at(*acked);
   EXPECT_EQ(run.job.last_acked_command, expected.text);
+  EXPECT_EQ(run.job.last_acked_layer, expected.layer);
 }
 
 TEST_P(StreamerFaultTest, StallPausesAsNotRespondingThenResumesWithNothingLost) {
