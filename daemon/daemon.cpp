@@ -377,11 +377,14 @@ void Daemon::schedule() {
   }
 }
 
-void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume) {
+void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
+                         bool cancel_when_parked) {
   auto& session = *sessions_.at(entry.job.printer);
   const PlateInfo info = entry.job.plates.at(
       static_cast<std::size_t>(plate - 1));  // a copy: record() replaces the job
-  if (resume) {
+  if (cancel_when_parked) {
+    // Stays paused until the streamer has cancelled it.
+  } else if (resume) {
     record(entry, "resumed", JobStatus::printing, {{"plate", plate}, {"reattached", true}});
   } else {
     record(entry, "started", JobStatus::printing,
@@ -399,6 +402,7 @@ void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::Resu
   run.gcode = entry.journal->dir() / info.gcode;
   run.manifest = entry.journal->dir() / info.manifest;
   run.resume_point = std::move(resume);
+  run.cancel_when_parked = cancel_when_parked;
   JobJournal* journal = entry.journal.get();
   run.on_acked = [journal, plate](std::uint64_t line, int layer, std::uint64_t acked) {
     journal->write_progress({plate, line, layer, acked});
@@ -485,6 +489,21 @@ void Daemon::on_plate_finished(long long id, int plate, const printer::PrintJobS
     fields.update(where);
     return fields;
   };
+  if (entry.cancelling_restored) {
+    entry.cancelling_restored = false;
+    std::string message =
+        state.state == printer::JobState::cancelled
+            ? "cancelled by the operator while paused after a restart: the printer was found "
+              "parked and the cancel G-code switched its heaters off"
+            : fmt::format(
+                  "cancelled by the operator while paused after a restart; the cancel "
+                  "G-code was not sent: {}",
+                  state.message);
+    record(entry, "cancelled", JobStatus::cancelled,
+           with({{"message", message}, {"user", entry.cancel_user}}));
+    if (!stopping_) schedule();
+    return;
+  }
   switch (state.state) {
     case printer::JobState::done: {
       record(entry, "plate-done", JobStatus::printing,
@@ -873,6 +892,8 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
                    fmt::format("job {} is {}: confirm with {}, not {}", job.id, what,
                                to_string(*needed), to_string(*confirm)));
   }
+  if (entry.cancelling_restored)
+    throw RpcError(rpc_code::wrong_state, fmt::format("job {} is being cancelled", job.id));
   auto& session = *sessions_.at(job.printer);
   if (!entry.streaming && session.busy())
     throw RpcError(rpc_code::wrong_state,
@@ -891,27 +912,31 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
     session.resume();
   } else {
     // Paused before zipfabd restarted: reopen the port and restore the pause.
-    const auto& pause = *job.pause;
-    printer::ResumePoint point;
-    point.pause.reason = pause.reason == PauseReason::mesh ? printer::PauseReason::mesh
-                                                           : printer::PauseReason::operator_request;
-    point.pause.message = pause.message;
-    point.pause.layer = pause.layer;
-    point.pause.marker_z = pause.marker_z;
-    point.pause.recorded.x = pause.x;
-    point.pause.recorded.y = pause.y;
-    point.pause.recorded.z = pause.z;
-    point.pause.recorded.e = pause.e;
-    point.pause.recorded.relative_e = pause.relative_e;
-    point.pause.recorded.feed_mm_s = pause.feed_mm_s;
-    point.pause.reheat_c = pause.reheat_c;
-    point.pause.relative_xyz = pause.relative_xyz;
-    point.pause.marker_file_line = pause.marker_line;
-    point.pause.last_acked_file_line = pause.last_acked_line;
-    point.commands_acked = 0;  // counted again from the file up to the pause
-    start_plate(entry, job.plate, point);
+    start_plate(entry, job.plate, resume_point_of(job));
   }
   return {{"job", job_json(entry)}};
+}
+
+printer::ResumePoint Daemon::resume_point_of(const Job& job) {
+  const auto& pause = *job.pause;
+  printer::ResumePoint point;
+  point.pause.reason = pause.reason == PauseReason::mesh ? printer::PauseReason::mesh
+                                                         : printer::PauseReason::operator_request;
+  point.pause.message = pause.message;
+  point.pause.layer = pause.layer;
+  point.pause.marker_z = pause.marker_z;
+  point.pause.recorded.x = pause.x;
+  point.pause.recorded.y = pause.y;
+  point.pause.recorded.z = pause.z;
+  point.pause.recorded.e = pause.e;
+  point.pause.recorded.relative_e = pause.relative_e;
+  point.pause.recorded.feed_mm_s = pause.feed_mm_s;
+  point.pause.reheat_c = pause.reheat_c;
+  point.pause.relative_xyz = pause.relative_xyz;
+  point.pause.marker_file_line = pause.marker_line;
+  point.pause.last_acked_file_line = pause.last_acked_line;
+  point.commands_acked = 0;  // counted again from the file up to the pause
+  return point;
 }
 
 nlohmann::json Daemon::job_cancel(const RpcCall& call) {
@@ -920,22 +945,27 @@ nlohmann::json Daemon::job_cancel(const RpcCall& call) {
   if (is_final(job.status))
     throw RpcError(rpc_code::wrong_state,
                    fmt::format("job {} is {}: nothing to cancel", job.id, to_string(job.status)));
+  auto& session = *sessions_.at(job.printer);
   if (entry.streaming) {
     entry.cancel_user = call.peer.to_json();
-    sessions_.at(job.printer)->cancel();
+    session.cancel();
     record(entry, "requested", job.status,
            {{"action", "cancel"}, {"user", call.peer.to_json()}, {"plate", job.plate}});
+  } else if (job.status == JobStatus::paused && job.pause && !session.busy()) {
+    // Paused before zipfabd restarted: the printer is parked with its heaters at standby. The
+    // port is reopened without a reset and, once the printer is found parked, the cancel
+    // G-code switches them off; on_plate_finished records the outcome.
+    entry.cancel_user = call.peer.to_json();
+    entry.cancelling_restored = true;
+    record(entry, "requested", job.status,
+           {{"action", "cancel"}, {"user", call.peer.to_json()}, {"plate", job.plate}});
+    start_plate(entry, job.plate, resume_point_of(job), true);
   } else {
     *entry.cancelled = true;
     nlohmann::json fields = {{"user", call.peer.to_json()},
                              {"plate", job.plate},
                              {"message", "cancelled by the operator"}};
-    if (job.status == JobStatus::paused) {
-      fields["message"] =
-          "cancelled by the operator while paused after a restart: the printer was not touched "
-          "(its heaters are at standby)";
-      set_bed_clear(job.printer, false);
-    }
+    if (job.status == JobStatus::paused) set_bed_clear(job.printer, false);
     record(entry, "cancelled", JobStatus::cancelled, fields);
     schedule();
   }

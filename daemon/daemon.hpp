@@ -44,6 +44,9 @@ class Daemon : public PrinterSessionListener {
     std::unique_ptr<JobJournal> journal;
     bool streaming = false;      // a streamer runs a plate of this job
     nlohmann::json cancel_user;  // who asked for the cancel the streamer is running
+    // A pause recovered after a restart is being cancelled: the port is reopened to run the
+    // cancel G-code (heaters off) on the parked printer.
+    bool cancelling_restored = false;
     std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
     printer::PrintJobState last_link;  // resend counters of the last "resends" event
     std::chrono::steady_clock::time_point printing_since{};
@@ -67,7 +70,9 @@ class Daemon : public PrinterSessionListener {
   void on_prepared(long long id, std::vector<PlateInfo> plates);
   void on_prepare_failed(long long id, const std::string& message);
   void schedule();
-  void start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume);
+  void start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
+                   bool cancel_when_parked = false);
+  static printer::ResumePoint resume_point_of(const Job& job);
   JobEntry* active_job(const std::string& printer);
 
   // PrinterSessionListener (event loop thread).

@@ -22,11 +22,15 @@ class PrinterSession::Observer : public printer::StreamerObserver {
     session_.last_state_ = state;
   }
   void on_paused(const printer::PauseEvent& event) override {
-    // A restored pause is already in the journal, and the operator confirmed it before this
-    // run began: resume at once (the printer was found parked where it was left).
+    // A restored pause is already in the journal, and the operator confirmed (or cancelled) it
+    // before this run began: act at once (the printer was found parked where it was left).
     if (skip_pause_) {
       skip_pause_ = false;
-      session_.resume();
+      if (run_.cancel_when_parked) {
+        session_.cancel();
+      } else {
+        session_.resume();
+      }
       return;
     }
     const long long job = run_.job;

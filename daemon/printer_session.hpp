@@ -32,6 +32,9 @@ struct PlateRun {
   // Set when the job paused before the daemon restarted: the streamer starts parked and resumes
   // at once (the operator has just confirmed).
   std::optional<printer::ResumePoint> resume_point;
+  // With resume_point: the operator cancelled the restored pause. Once the printer is found
+  // parked the streamer runs the cancel G-code (heaters off) instead of resuming.
+  bool cancel_when_parked = false;
   // Called on the streamer's thread for every acknowledged file line (the progress record).
   std::function<void(std::uint64_t line, int layer, std::uint64_t acked)> on_acked;
 };

@@ -3,6 +3,7 @@
 #include <pwd.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -249,6 +250,71 @@ TEST(DaemonEndToEnd, KillWhilePausedForTheMeshThenRestartResumesOnTheSamePrinter
   for (const auto& cmd : executed)
     if (next < commands.size() && cmd == commands[next].text) ++next;
   EXPECT_EQ(next, commands.size());
+}
+
+TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff) {
+  DaemonFixture daemon("cancel-recovered");
+  daemon.start();
+  const long long id = submit(daemon, kArc + " --printer sim1 --mesh fiberglass-screen-0.3");
+  daemon.wait_status(id, "paused");
+  const pid_t sim = daemon.sim_pid();
+  daemon.kill9();
+  daemon.start();
+  daemon.wait_status(id, "paused", std::chrono::seconds(10));
+  // Parked at standby: the heaters are still on.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  std::size_t commands_before = 0;
+  json parked;
+  for (const auto& record : read_trace(daemon.sim_trace())) {
+    if (record["type"] != "cmd") continue;
+    ++commands_before;
+    parked = record;
+  }
+  ASSERT_GT(commands_before, 0U);
+  EXPECT_GT(parked["t_target_c"].get<double>(), 0.0) << parked.dump();
+
+  auto cancelled = daemon.cli("cancel " + std::to_string(id) + " --yes");
+  ASSERT_EQ(cancelled.exit_code, 0) << cancelled.out << cancelled.err;
+  auto job = daemon.wait_status(id, "cancelled", std::chrono::seconds(20));
+  const auto message = job["message"].get<std::string>();
+  EXPECT_NE(message.find("heaters off"), std::string::npos) << message;
+  EXPECT_EQ(daemon.sim_pid(), sim);
+
+  const auto events = daemon.events(id);
+  const std::vector<std::string> expected = {"submitted", "preparing", "prepared",
+                                             "started",   "paused",    "recovered",
+                                             "requested", "cancelled"};
+  EXPECT_EQ(milestones(events), expected);
+  EXPECT_EQ(events.back()["user"]["uid"], ::getuid());
+
+  // The same printer, never reset: after the restart only the position check and the cancel
+  // G-code ran, nothing was extruded, and both heaters ended off.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto trace = read_trace(daemon.sim_trace());
+  int boots = 0, resets = 0;
+  std::size_t seen = 0;
+  double e_total_at_pause = -1;
+  bool hotend_off = false, bed_off = false;
+  json last;
+  for (const auto& record : trace) {
+    if (record["type"] == "event" && record["event"] == "boot") ++boots;
+    if (record["type"] == "event" && record["event"] == "reset") ++resets;
+    if (record["type"] != "cmd") continue;
+    if (++seen == commands_before) e_total_at_pause = record["e_total"].get<double>();
+    if (seen <= commands_before) continue;
+    EXPECT_LE(record["e_total"].get<double>(), e_total_at_pause) << record.dump();
+    const std::string cmd = record["cmd"];
+    if (cmd.rfind("M104 S0", 0) == 0) hotend_off = true;
+    if (cmd.rfind("M140 S0", 0) == 0) bed_off = true;
+    last = record;
+  }
+  EXPECT_EQ(boots, 1);
+  EXPECT_EQ(resets, 0);
+  EXPECT_TRUE(hotend_off);
+  EXPECT_TRUE(bed_off);
+  ASSERT_FALSE(last.is_null());
+  EXPECT_EQ(last["t_target_c"].get<double>(), 0.0) << last.dump();
+  EXPECT_EQ(last["b_target_c"].get<double>(), 0.0) << last.dump();
 }
 
 TEST(DaemonEndToEnd, APrinterResetWhileTheDaemonWasDownEndsThePausedJobInterrupted) {
