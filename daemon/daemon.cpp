@@ -366,7 +366,12 @@ void Daemon::schedule() {
     for (auto& [id, entry] : jobs_) {
       if (entry.job.printer != name || entry.job.status != JobStatus::ready) continue;
       if (bed_clear_[name]) {
-        start_plate(entry, 1, std::nullopt);
+        if (auto problem = session->open_port(manifest_of(entry, 1))) {
+          wait_for_printer(entry, *problem);
+        } else {
+          entry.waiting_for_printer.clear();
+          start_plate(entry, 1, std::nullopt);
+        }
       } else {
         entry.job.waiting_since_unix_s = unix_now_s();
         record(entry, "awaiting-bed-clear", JobStatus::awaiting_bed_clear,
@@ -375,6 +380,21 @@ void Daemon::schedule() {
       break;
     }
   }
+}
+
+// The printer is unplugged, off or taken: the job keeps its place and tick() tries again.
+void Daemon::wait_for_printer(JobEntry& entry, const std::string& problem) {
+  if (problem == entry.waiting_for_printer) return;
+  entry.waiting_for_printer = problem;
+  record(entry, "waiting-for-printer", entry.job.status,
+         {{"plate", 1},
+          {"message", fmt::format("printer {} is offline: {}; the job starts when its port opens "
+                                  "(tried every second)",
+                                  entry.job.printer, problem)}});
+}
+
+std::filesystem::path Daemon::manifest_of(const JobEntry& entry, int plate) const {
+  return entry.journal->dir() / entry.job.plates.at(static_cast<std::size_t>(plate - 1)).manifest;
 }
 
 void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
@@ -898,6 +918,13 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
   if (!entry.streaming && session.busy())
     throw RpcError(rpc_code::wrong_state,
                    fmt::format("printer {} is still busy with another plate", job.printer));
+  if (!entry.streaming) {
+    // The next plate, or a pause from before a restart: nothing changes until the port opens.
+    if (auto problem = session.open_port(manifest_of(entry, job.plate)))
+      throw RpcError(rpc_code::wrong_state,
+                     fmt::format("printer {} is offline: {}; connect it and confirm again",
+                                 job.printer, *problem));
+  }
   const double wait_s = std::max(0.0, unix_now_s() - job.waiting_since_unix_s);
   record(entry, "confirmed", job.status,
          {{"kind", std::string(to_string(*confirm))},
@@ -951,24 +978,33 @@ nlohmann::json Daemon::job_cancel(const RpcCall& call) {
     session.cancel();
     record(entry, "requested", job.status,
            {{"action", "cancel"}, {"user", call.peer.to_json()}, {"plate", job.plate}});
-  } else if (job.status == JobStatus::paused && job.pause && !session.busy()) {
+    return {{"job", job_json(entry)}};
+  }
+  nlohmann::json fields = {{"user", call.peer.to_json()},
+                           {"plate", job.plate},
+                           {"message", "cancelled by the operator"}};
+  if (job.status == JobStatus::paused && job.pause && !session.busy()) {
     // Paused before zipfabd restarted: the printer is parked with its heaters at standby. The
     // port is reopened without a reset and, once the printer is found parked, the cancel
     // G-code switches them off; on_plate_finished records the outcome.
-    entry.cancel_user = call.peer.to_json();
-    entry.cancelling_restored = true;
-    record(entry, "requested", job.status,
-           {{"action", "cancel"}, {"user", call.peer.to_json()}, {"plate", job.plate}});
-    start_plate(entry, job.plate, resume_point_of(job), true);
-  } else {
-    *entry.cancelled = true;
-    nlohmann::json fields = {{"user", call.peer.to_json()},
-                             {"plate", job.plate},
-                             {"message", "cancelled by the operator"}};
-    if (job.status == JobStatus::paused) set_bed_clear(job.printer, false);
-    record(entry, "cancelled", JobStatus::cancelled, fields);
-    schedule();
+    const auto offline = session.open_port(manifest_of(entry, job.plate));
+    if (!offline) {
+      entry.cancel_user = call.peer.to_json();
+      entry.cancelling_restored = true;
+      record(entry, "requested", job.status,
+             {{"action", "cancel"}, {"user", call.peer.to_json()}, {"plate", job.plate}});
+      start_plate(entry, job.plate, resume_point_of(job), true);
+      return {{"job", job_json(entry)}};
+    }
+    fields["message"] = fmt::format(
+        "cancelled by the operator while paused after a restart; printer {} is offline ({}): "
+        "its heaters were not switched off",
+        job.printer, *offline);
   }
+  *entry.cancelled = true;
+  if (job.status == JobStatus::paused) set_bed_clear(job.printer, false);
+  record(entry, "cancelled", JobStatus::cancelled, fields);
+  schedule();
   return {{"job", job_json(entry)}};
 }
 
@@ -984,6 +1020,10 @@ void Daemon::tick() {
   for (auto& [name, session] : sessions_) {
     if (session->busy()) push_status(name);
   }
+  const bool waiting = std::any_of(jobs_.begin(), jobs_.end(), [](const auto& item) {
+    return item.second.job.status == JobStatus::ready && !item.second.waiting_for_printer.empty();
+  });
+  if (waiting && !stopping_) schedule();  // try the ports of offline printers again
   if (stopping_) {
     bool printing = false;
     for (auto& [id, entry] : jobs_) {

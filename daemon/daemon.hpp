@@ -47,6 +47,7 @@ class Daemon : public PrinterSessionListener {
     // A pause recovered after a restart is being cancelled: the port is reopened to run the
     // cancel G-code (heaters off) on the parked printer.
     bool cancelling_restored = false;
+    std::string waiting_for_printer;  // why the port would not open, as last journalled
     std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
     printer::PrintJobState last_link;  // resend counters of the last "resends" event
     std::chrono::steady_clock::time_point printing_since{};
@@ -70,6 +71,8 @@ class Daemon : public PrinterSessionListener {
   void on_prepared(long long id, std::vector<PlateInfo> plates);
   void on_prepare_failed(long long id, const std::string& message);
   void schedule();
+  void wait_for_printer(JobEntry& entry, const std::string& problem);
+  std::filesystem::path manifest_of(const JobEntry& entry, int plate) const;
   void start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
                    bool cancel_when_parked = false);
   static printer::ResumePoint resume_point_of(const Job& job);

@@ -93,12 +93,28 @@ void apply_event(Job& job, const Json& event) {
     return std::runtime_error(
         fmt::format("job {}: journal event {} ({}): {}", job_id, seq, type, what));
   };
-  static const std::array<std::string_view, 21> known{
-      "submitted", "preparing",   "prepared",   "ready",     "awaiting-bed-clear",
-      "confirmed", "started",     "layer",      "paused",    "resumed",
-      "resends",   "error",       "plate-done", "done",      "cancelled",
-      "failed",    "interrupted", "requeued",   "recovered", "message",
-      "requested"};
+  static const std::array<std::string_view, 22> known{"submitted",
+                                                      "preparing",
+                                                      "prepared",
+                                                      "ready",
+                                                      "awaiting-bed-clear",
+                                                      "confirmed",
+                                                      "started",
+                                                      "layer",
+                                                      "paused",
+                                                      "resumed",
+                                                      "resends",
+                                                      "error",
+                                                      "plate-done",
+                                                      "done",
+                                                      "cancelled",
+                                                      "failed",
+                                                      "interrupted",
+                                                      "requeued",
+                                                      "recovered",
+                                                      "message",
+                                                      "requested",
+                                                      "waiting-for-printer"};
   if (std::find(known.begin(), known.end(), type) == known.end()) {
     job.last_seq = std::max(job.last_seq, seq);
     return;  // a newer daemon's event: nothing this one knows to take from it
@@ -150,6 +166,8 @@ void apply_event(Job& job, const Json& event) {
       job.last_acked_line = 0;
       job.last_acked_layer = -1;
       job.commands_acked = 0;
+    } else if (type == "waiting-for-printer") {
+      take_message();  // why the port could not be opened
     } else if (type == "started") {
       take(event, "plate", job.plate);
       job.pause.reset();

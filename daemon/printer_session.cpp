@@ -104,12 +104,39 @@ std::string PrinterSession::resolve_port() {
     for (const auto& port : ports) {
       if (port.serial_number == serial) return port.path;
     }
-    throw std::runtime_error(fmt::format(
-        "printer {}: no USB serial port has serial number {} ({} port(s) found; `zipfab ports` "
-        "lists them)",
-        config_.name, serial, ports.size()));
+    throw std::runtime_error(
+        fmt::format("no USB serial port has serial number {} ({} port(s) found; `zipfab ports` "
+                    "lists them)",
+                    serial, ports.size()));
   }
   return config_.port;
+}
+
+std::optional<std::string> PrinterSession::open_port(const std::filesystem::path& manifest) {
+  if (sim_) return std::nullopt;
+  {
+    std::lock_guard lock(mutex_);
+    if (link_ && !link_->hung_up()) return std::nullopt;
+    link_.reset();  // the printer went away since the last plate: open it afresh
+  }
+  int baud = 0;
+  try {
+    baud = static_cast<int>(
+        printer::StreamerOptions::from_settings(JobPreparer::plate_settings(manifest)).baud);
+  } catch (const std::exception&) {
+    return std::nullopt;  // the streamer thread fails the plate naming the manifest
+  }
+  try {
+    auto opened = printer::Link::open(resolve_port(), baud);
+    std::lock_guard lock(mutex_);
+    link_ = std::move(opened);
+    link_error_.clear();
+    return std::nullopt;
+  } catch (const std::exception& error) {
+    std::lock_guard lock(mutex_);
+    link_error_ = error.what();
+    return link_error_;
+  }
 }
 
 void PrinterSession::start_plate(PlateRun run) {

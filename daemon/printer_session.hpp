@@ -62,6 +62,10 @@ class PrinterSession {
   // Only when !busy().
   void start_plate(PlateRun run);
   bool busy() const;
+  // Opens the port for the plate whose manifest is given, unless it is open: why it cannot be
+  // opened (a missing device or USB serial number, permissions), else nullopt. A `sim` printer's
+  // simulator is started by the streamer thread instead. Only when !busy().
+  std::optional<std::string> open_port(const std::filesystem::path& manifest);
 
   // Thread-safe requests to the running streamer; false when nothing is streaming.
   bool pause();

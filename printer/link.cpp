@@ -1,6 +1,7 @@
 #include "printer/link.hpp"
 
 #include <fmt/format.h>
+#include <poll.h>
 #include <unistd.h>
 #include <boost/asio/post.hpp>
 #include <boost/asio/write.hpp>
@@ -43,6 +44,12 @@ Link::~Link() {
   boost::system::error_code ignored;
   stream_.cancel(ignored);
   stream_.close(ignored);
+}
+
+bool Link::hung_up() {
+  if (closed_) return true;
+  pollfd fd{stream_.native_handle(), POLLIN, 0};
+  return ::poll(&fd, 1, 0) > 0 && (fd.revents & (POLLHUP | POLLERR | POLLNVAL)) != 0;
 }
 
 void Link::start_read() {

@@ -53,6 +53,10 @@ class Link {
   // Drops buffered input that is not yet read (after a reset, before a handshake).
   void discard_input();
 
+  // The other end is gone (a USB printer unplugged or switched off, a pty's master closed),
+  // seen without reading: for a link kept open between prints.
+  bool hung_up();
+
   const std::string& description() const { return description_; }
   std::uint64_t bytes_written() const { return bytes_written_; }
   std::uint64_t bytes_read() const { return bytes_read_; }

@@ -421,6 +421,22 @@ TEST(JobApply, RequeuedDropsThePlates) {
   EXPECT_EQ(job.message, "zipfabd restarted while preparing");
 }
 
+TEST(JobApply, WaitingForThePrinterSaysWhyUntilThePlateStarts) {
+  Job job;
+  job.apply(submitted());
+  job.apply(event(2, "preparing", "preparing"));
+  job.apply(event(3, "prepared", "ready", {{"plates", {plate_json(1, 3, 1)}}}));
+  job.apply(
+      event(4, "waiting-for-printer", "ready",
+            {{"plate", 1}, {"message", "printer mk4 is offline: /dev/ttyACM0: cannot open"}}));
+  EXPECT_EQ(job.status, JobStatus::ready);
+  EXPECT_EQ(job.message, "printer mk4 is offline: /dev/ttyACM0: cannot open");
+  EXPECT_EQ(job.last_seq, 4u);
+  job.apply(event(5, "started", "printing", {{"plate", 1}, {"layers", 1}, {"commands", 3}}));
+  EXPECT_EQ(job.status, JobStatus::printing);
+  EXPECT_EQ(job.message, "");
+}
+
 TEST(JobToJson, FreshJobHasNullsWhereNothingIsKnown) {
   Job job;
   const Json got = job.to_json();

@@ -281,9 +281,8 @@ TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff
   EXPECT_EQ(daemon.sim_pid(), sim);
 
   const auto events = daemon.events(id);
-  const std::vector<std::string> expected = {"submitted", "preparing", "prepared",
-                                             "started",   "paused",    "recovered",
-                                             "requested", "cancelled"};
+  const std::vector<std::string> expected = {"submitted", "preparing", "prepared",  "started",
+                                             "paused",    "recovered", "requested", "cancelled"};
   EXPECT_EQ(milestones(events), expected);
   EXPECT_EQ(events.back()["user"]["uid"], ::getuid());
 
@@ -389,7 +388,7 @@ TEST(DaemonEndToEnd, AGcodeJobIsStreamedAsGivenWithItsMeshPause) {
   EXPECT_EQ(job["progress"]["commands_acked"], file_commands(gcode).size());
 }
 
-TEST(DaemonEndToEnd, AMissingUsbPrinterFailsTheJobNamingTheSerialNumber) {
+TEST(DaemonEndToEnd, AMissingUsbPrinterKeepsTheJobWaitingNamingTheSerialNumber) {
   DaemonFixture daemon("usb-missing",
                        "  - name: mk4\n"
                        "    port: usb:ZIPFAB-NO-SUCH-SERIAL\n"
@@ -397,12 +396,156 @@ TEST(DaemonEndToEnd, AMissingUsbPrinterFailsTheJobNamingTheSerialNumber) {
                        "    material: pla\n");
   daemon.start();
   const long long id = submit(daemon, kArc + " --printer mk4");
-  auto job = daemon.wait_status(id, "failed", std::chrono::seconds(60));
+  auto job = daemon.wait_job(
+      id,
+      [](const json& j) {
+        return j["status"] == "ready" && !j["message"].get<std::string>().empty();
+      },
+      std::chrono::seconds(60));
   EXPECT_NE(job["message"].get<std::string>().find("ZIPFAB-NO-SUCH-SERIAL"), std::string::npos)
       << job["message"];
   auto status = daemon.call("printer.status", {{"printer", "mk4"}});
   EXPECT_EQ(status["state"], "offline");
+  EXPECT_NE(status["link_error"].get<std::string>().find("ZIPFAB-NO-SUCH-SERIAL"),
+            std::string::npos);
+  auto shown = daemon.cli("status");
+  EXPECT_EQ(shown.exit_code, 0) << shown.err;
+  EXPECT_NE(shown.out.find("mk4  offline"), std::string::npos) << shown.out;
+  EXPECT_NE(shown.out.find("serial number ZIPFAB-NO-SUCH-SERIAL"), std::string::npos) << shown.out;
+  // Tried every second, journalled once while the reason stays the same.
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  int waiting = 0;
+  for (const auto& event : daemon.events(id)) waiting += event["event"] == "waiting-for-printer";
+  EXPECT_EQ(waiting, 1);
+  EXPECT_EQ(daemon.call("job.get", {{"job", id}})["status"], "ready");
+  auto cancelled = daemon.cli("cancel " + std::to_string(id) + " --yes");
+  EXPECT_EQ(cancelled.exit_code, 0) << cancelled.out << cancelled.err;
+  EXPECT_EQ(daemon.call("job.get", {{"job", id}})["status"], "cancelled");
   EXPECT_EQ(daemon.call("daemon.info")["printers"], 1);  // still serving
+}
+
+// A zipfab-sim started by hand, its pty linked at `link`: a printer being plugged in.
+class PluggedPrinter {
+ public:
+  explicit PluggedPrinter(const std::filesystem::path& link, const std::filesystem::path& trace) {
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      const int quiet = ::open("/dev/null", O_WRONLY);
+      ::dup2(quiet, STDOUT_FILENO);  // it prints its pty's path
+      const std::string binary =
+          (std::filesystem::path(ZIPFAB_BINARY_DIR) / "tools" / "zipfab-sim").string();
+      ::execl(binary.c_str(), binary.c_str(), "--link", link.c_str(), "--trace", trace.c_str(),
+              "--time-scale", "0", "--heat-time-scale", "0", "--baud", "0",
+              static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  ~PluggedPrinter() {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  PluggedPrinter(const PluggedPrinter&) = delete;
+  PluggedPrinter& operator=(const PluggedPrinter&) = delete;
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(DaemonEndToEnd, AJobWaitsForAnUnpluggedPrinterAndStartsWhenItAppears) {
+  const auto port_dir = fresh_dir("unplugged-port");
+  const auto port = port_dir / "ttyMK4";
+  DaemonFixture daemon("unplugged",
+                       "  - name: mk4\n"
+                       "    port: " +
+                           port.string() +
+                           "\n"
+                           "    profile: prusa-mk4\n"
+                           "    material: pla\n"
+                           "    window: ping-pong\n");
+  daemon.start();
+  const long long id = submit(daemon, kArc + " --printer mk4");
+  auto job = daemon.wait_job(
+      id,
+      [](const json& j) {
+        return j["status"] == "ready" && !j["message"].get<std::string>().empty();
+      },
+      std::chrono::seconds(60));
+  const auto message = job["message"].get<std::string>();
+  EXPECT_NE(message.find(port.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("offline"), std::string::npos) << message;
+
+  PluggedPrinter printer(port, port_dir / "trace.jsonl");
+  job = daemon.wait_status(id, "done", std::chrono::seconds(90));
+  const auto events = daemon.events(id);
+  const std::vector<std::string> expected = {
+      "submitted", "preparing", "prepared", "waiting-for-printer", "started", "plate-done", "done"};
+  EXPECT_EQ(milestones(events), expected);
+  // Every file command reached the printer once, in order.
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto commands = file_commands(plate_gcode(daemon, id, 1));
+  std::size_t next = 0;
+  for (const auto& record : read_trace(port_dir / "trace.jsonl"))
+    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
+      ++next;
+  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(daemon.call("printer.status", {{"printer", "mk4"}})["link_error"], nullptr);
+}
+
+TEST(DaemonEndToEnd, APrinterSwitchedOffBetweenPlatesIsWaitedForBeforeTheNextPlate) {
+  const auto port_dir = fresh_dir("off-between-plates-port");
+  const auto port = port_dir / "ttyMK4";
+  DaemonFixture daemon("off-between-plates",
+                       "  - name: mk4\n"
+                       "    port: " +
+                           port.string() +
+                           "\n"
+                           "    profile: " +
+                           kSmallBed +
+                           "\n"
+                           "    material: pla\n"
+                           "    window: ping-pong\n");
+  auto printer = std::make_unique<PluggedPrinter>(port, port_dir / "trace-1.jsonl");
+  daemon.start();
+  const long long id = submit(daemon, kTwoPlates + " --printer mk4");
+  daemon.wait_status(id, "paused");
+  ASSERT_EQ(daemon.cli("resume --yes").exit_code, 0);
+  daemon.wait_status(id, "awaiting-bed-clear");
+
+  printer.reset();  // switched off while the operator clears the bed
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  auto refused = daemon.cli("resume --printer mk4 --yes");
+  EXPECT_NE(refused.exit_code, 0) << refused.out;
+  EXPECT_NE(refused.err.find("printer mk4 is offline"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("confirm again"), std::string::npos) << refused.err;
+  EXPECT_EQ(daemon.call("job.get", {{"job", id}})["status"], "awaiting-bed-clear");
+
+  printer = std::make_unique<PluggedPrinter>(port, port_dir / "trace-2.jsonl");
+  CliResult cleared;
+  for (int attempt = 0; attempt < 100; ++attempt) {  // until the simulator's pty is linked
+    cleared = daemon.cli("resume --printer mk4 --yes");
+    if (cleared.exit_code == 0) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(cleared.exit_code, 0) << cleared.out << cleared.err;
+  daemon.wait_job(id, [](const json& j) { return j["status"] == "paused" && j["plate"] == 2; });
+  ASSERT_EQ(daemon.cli("resume --yes").exit_code, 0);
+  daemon.wait_status(id, "done");
+
+  // The refused confirmation left no trace; plate 2 ran whole on the printer that came back.
+  const auto events = daemon.events(id);
+  const std::vector<std::string> expected = {
+      "submitted", "preparing",  "prepared",           "started",   "paused",  "confirmed",
+      "resumed",   "plate-done", "awaiting-bed-clear", "confirmed", "started", "paused",
+      "confirmed", "resumed",    "plate-done",         "done"};
+  EXPECT_EQ(milestones(events), expected);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto commands = file_commands(plate_gcode(daemon, id, 2));
+  std::size_t next = 0;
+  for (const auto& record : read_trace(port_dir / "trace-2.jsonl"))
+    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
+      ++next;
+  EXPECT_EQ(next, commands.size());
 }
 
 TEST(DaemonEndToEnd, APrinterThatStopsAnsweringPausesUntilTheOperatorResumes) {

@@ -118,6 +118,17 @@ TEST(LinkPty, ClosedOtherEndThrowsLinkClosedAfterBufferedLines) {
   EXPECT_THROW(link->write("M105\n"), printer::LinkClosed);
 }
 
+TEST(LinkPty, HungUpWithoutReadingOnceTheOtherEndCloses) {
+  auto pty = std::make_unique<Pty>();
+  auto link = printer::Link::open(pty->path, 115200);
+  EXPECT_FALSE(link->hung_up());
+  pty->send("T:200.0 /200.0 B:60.0 /60.0\n");  // unread output is not a hangup
+  EXPECT_FALSE(link->hung_up());
+  ::close(pty->master);
+  pty->master = -1;
+  EXPECT_TRUE(link->hung_up());
+}
+
 TEST(LinkOpen, MissingPathNamesThePath) {
   try {
     printer::Link::open("/dev/zipfab-no-such-port", 115200);

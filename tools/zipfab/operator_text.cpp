@@ -261,19 +261,22 @@ std::vector<std::string> printer_block(const Json& printer_status, const std::st
       fmt::format("{}  {}", text(printer_status, "name"), text(printer_status, "state"));
   std::string firmware = text(printer_status, "firmware");
   if (!firmware.empty()) head += "  (" + firmware + ")";
+  lines.push_back(head);
+  // Why the port would not open (unplugged, off, no permission): jobs wait until it does.
+  if (std::string error = text(printer_status, "link_error");
+      !error.empty() && text(printer_status, "state") == "offline")
+    lines.push_back("  " + error);
   const Json& job = member(printer_status, "job");
   if (!job.is_object()) {
     const Json& temperatures = member(printer_status, "temperatures");
     bool clear =
         member(printer_status, "bed_clear").is_boolean() && printer_status["bed_clear"].get<bool>();
-    lines.push_back(head);
     lines.push_back(fmt::format("  no job  bed {}  hotend {}  bed {}",
                                 clear ? "clear" : "not known clear",
                                 temperature_text(member(temperatures, "hotend")),
                                 temperature_text(member(temperatures, "bed"))));
     return lines;
   }
-  lines.push_back(head);
   lines.push_back(fmt::format("  job {} {}", integer(job, "id"), text(job, "name")));
   lines.push_back("  " + job_progress_line(printer_status));
   std::string waiting = waiting_text(job, mesh);
@@ -363,7 +366,8 @@ std::string event_words(const Json& event) {
                 ": ");
   }
   if (type == "resumed" || type == "plate-done") return plate_of(event);
-  if (type == "requeued" || type == "recovered" || type == "message") {
+  if (type == "requeued" || type == "recovered" || type == "message" ||
+      type == "waiting-for-printer") {
     return text(event, "message");
   }
   return {};
