@@ -843,6 +843,7 @@ bool SimFirmware::begin(Command& c, double now_s) {
       case 501:
       case 502:
       case 503:
+      case 862:  // M862.x: Prusa's nozzle/model/firmware checks, passed as on a matching board
       case 900:
       case 907:
         break;  // accepted, no effect on what the trace checks

@@ -522,6 +522,12 @@ TEST(SimFirmware, UnknownCommand) {
   EXPECT_EQ(b.send("3 Y4*66\n"), (Lines{"echo:Unknown command: \"3 Y4\"", "ok"}));
 }
 
+TEST(SimFirmware, PrusaChecksFromTheStartGcodePass) {
+  Bench b;
+  EXPECT_EQ(b.send(framed(1, "M862.3 P \"MK4\"")), Lines{"ok"});
+  EXPECT_EQ(b.send(framed(2, "M862.1 P0.4")), Lines{"ok"});
+}
+
 TEST(SimFirmware, HomingAndFanAndMessages) {
   Bench b;
   b.send(framed(1, "G1 X10 Y10 Z5"));
