@@ -164,5 +164,23 @@ TEST(TuiTmux, ALostDaemonIsRetriedAndInterruptRestoresTheTerminal) {
   EXPECT_TRUE(confirmations(daemon, id).empty());
 }
 
+TEST(TuiTmux, AnOfflinePrinterShowsWhyItsPortWouldNotOpen) {
+  if (!have_tmux()) GTEST_SKIP() << "tmux is not installed";
+  const auto port = fresh_dir("tui-offline-port") / "ttyMK4";
+  DaemonFixture daemon("tui-offline",
+                       "  - name: mk4\n"
+                       "    port: " +
+                           port.string() +
+                           "\n"
+                           "    profile: prusa-mk4\n"
+                           "    material: pla\n");
+  daemon.start();
+  auto result = daemon.cli("submit " + kArc + " --printer mk4");
+  ASSERT_EQ(result.exit_code, 0) << result.out << result.err;
+  TmuxTui tui(daemon);
+  ASSERT_TRUE(tui.wait_for("mk4  offline")) << tui.screen();
+  EXPECT_TRUE(tui.wait_for("ttyMK4: cannot open (No such file or directory)")) << tui.screen();
+}
+
 }  // namespace
 }  // namespace zipfab::test

@@ -130,6 +130,10 @@ void TuiView::draw(const TuiModel& model) {
     if (!firmware.empty()) title += "  (" + firmware + ")";
     put(row, 0, std::string(static_cast<std::size_t>(std::max(0, COLS)), '-'), header);
     put(row++, 2, " " + title + " ", header);
+    // Unplugged or switched off: why the port would not open (its jobs wait for it).
+    if (std::string error = json_text(status, "link_error");
+        !error.empty() && json_text(status, "state") == "offline")
+      row = put_wrapped(row, last_body_row, error, alert);
     const auto& job = json_member(status, "job");
     const auto& temperatures = json_member(status, "temperatures");
     std::string temperature_line = "hotend " +
