@@ -889,15 +889,7 @@ void Streamer::advance_phase() {
   if (!idle()) return;
   switch (phase_) {
     case Phase::recording: {
-      if (!position_) {
-        if (position_requests_ >= 3) {
-          finish(JobState::failed, "the printer does not report its position (M114)");
-        } else {
-          ++position_requests_;
-          queue_.push_back("M114");
-        }
-        return;
-      }
+      if (!position_known()) return;
       PauseState state;
       // The G-code sent gives the position to its last digit; M114 (two decimals) fills in
       // what it does not determine (after homing, before the first move).
@@ -962,16 +954,19 @@ void Streamer::begin_verify() {
   queue_.push_back("M114");
 }
 
-void Streamer::verify_parked() {
-  if (!position_) {
-    if (position_requests_ >= 3) {
-      finish(JobState::failed, "the printer does not report its position (M114)");
-    } else {
-      ++position_requests_;
-      queue_.push_back("M114");
-    }
-    return;
+bool Streamer::position_known() {
+  if (position_) return true;
+  if (position_requests_ >= 3) {
+    finish(JobState::failed, "the printer does not report its position (M114)");
+  } else {
+    ++position_requests_;
+    queue_.push_back("M114");
   }
+  return false;
+}
+
+void Streamer::verify_parked() {
+  if (!position_known()) return;
   // Where the park sequence left the head (firmware_pause_sequence's lift).
   const auto& options = host_pause_.options();
   const auto& recorded = pause_event_.recorded;

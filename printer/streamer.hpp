@@ -215,6 +215,8 @@ class Streamer {
   void begin_pause(PauseReason reason, int layer, double marker_z, std::uint64_t marker_file_line);
   void begin_verify();
   void verify_parked();
+  // True once M114 has answered; else asks again, or fails the job after the third request.
+  bool position_known();
   void begin_resume();
   void begin_cancel();
   void enter_paused();
