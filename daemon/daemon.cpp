@@ -420,7 +420,7 @@ void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::Resu
   run.job = entry.job.id;
   run.plate = plate;
   run.gcode = entry.journal->dir() / info.gcode;
-  run.manifest = entry.journal->dir() / info.manifest;
+  run.manifest = manifest_of(entry, plate);
   run.resume_point = std::move(resume);
   run.cancel_when_parked = cancel_when_parked;
   JobJournal* journal = entry.journal.get();
@@ -701,8 +701,7 @@ const std::string& Daemon::mesh_of(JobEntry& entry) {
   if (!entry.mesh && !entry.job.plates.empty()) {
     entry.mesh = "";
     try {
-      const auto settings =
-          JobPreparer::plate_settings(entry.journal->dir() / entry.job.plates.front().manifest);
+      const auto settings = JobPreparer::plate_settings(manifest_of(entry, 1));
       if (settings.get_bool("mesh_embed")) entry.mesh = settings.get_string("mesh_name");
     } catch (const std::exception& error) {
       spdlog::warn("job {}: {}", entry.job.id, error.what());

@@ -112,6 +112,14 @@ std::string PrinterSession::resolve_port() {
   return config_.port;
 }
 
+printer::Link* PrinterSession::open_link(int baud) {
+  auto opened = printer::Link::open(resolve_port(), baud);
+  std::lock_guard lock(mutex_);
+  link_ = std::move(opened);
+  link_error_.clear();
+  return link_.get();
+}
+
 std::optional<std::string> PrinterSession::open_port(const std::filesystem::path& manifest) {
   if (sim_) return std::nullopt;
   {
@@ -127,10 +135,7 @@ std::optional<std::string> PrinterSession::open_port(const std::filesystem::path
     return std::nullopt;  // the streamer thread fails the plate naming the manifest
   }
   try {
-    auto opened = printer::Link::open(resolve_port(), baud);
-    std::lock_guard lock(mutex_);
-    link_ = std::move(opened);
-    link_error_.clear();
+    open_link(baud);
     return std::nullopt;
   } catch (const std::exception& error) {
     std::lock_guard lock(mutex_);
@@ -169,14 +174,7 @@ void PrinterSession::stream(PlateRun run) {
       std::lock_guard lock(mutex_);
       link = link_.get();
     }
-    if (!link) {
-      const std::string path = resolve_port();
-      auto opened = printer::Link::open(path, static_cast<int>(options.baud));
-      std::lock_guard lock(mutex_);
-      link_ = std::move(opened);
-      link = link_.get();
-      link_error_.clear();
-    }
+    if (!link) link = open_link(static_cast<int>(options.baud));  // a `sim` printer
     Observer observer(*this, run);
     printer::Streamer streamer(*link, settings, options, &observer);
     streamer.prepare(run.gcode);

@@ -87,6 +87,7 @@ class PrinterSession {
   class Observer;
   void stream(PlateRun run);  // the streamer thread
   std::string resolve_port();
+  printer::Link* open_link(int baud);  // resolves the port and keeps the link (throws)
   void post(std::function<void()> work);
 
   boost::asio::io_context& io_;
