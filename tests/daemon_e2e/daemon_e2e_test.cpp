@@ -66,6 +66,30 @@ std::vector<json> read_trace(const std::filesystem::path& path) {
   return out;
 }
 
+// The simulator's trace once its last lines are on disk (it flushes every 200 ms).
+std::vector<json> settled_trace(const std::filesystem::path& path) {
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  return read_trace(path);
+}
+
+// How many of `commands` the printer executed in order, host sequences in between allowed:
+// all of them when every file command reached it once, in order.
+std::size_t executed_in_order(const std::vector<json>& trace,
+                              const std::vector<FileCommand>& commands) {
+  std::size_t next = 0;
+  for (const auto& record : trace)
+    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
+      ++next;
+  return next;
+}
+
+// How often the simulator logged the event `name` (boot, reset, ...).
+int trace_events(const std::vector<json>& trace, const std::string& name) {
+  return static_cast<int>(std::count_if(trace.begin(), trace.end(), [&](const json& record) {
+    return record["type"] == "event" && record["event"] == name;
+  }));
+}
+
 std::filesystem::path plate_gcode(const DaemonFixture& daemon, long long id, int plate) {
   char name[16];
   std::snprintf(name, sizeof name, "%06lld", id);
@@ -204,7 +228,7 @@ TEST(DaemonEndToEnd, KillDuringPrintingLeavesTheJobInterruptedAtTheLastAcknowled
   EXPECT_EQ(job["progress"]["last_acked_line"], line);
   // What the printer executed last is that line, or (ping-pong) the one line in flight after it.
   std::string last_cmd;
-  for (const auto& record : read_trace(daemon.sim_trace()))
+  for (const auto& record : settled_trace(daemon.sim_trace()))
     if (record["type"] == "cmd") last_cmd = record["cmd"];
   const bool same = last_cmd == at->text;
   const bool next = at + 1 != commands.end() && last_cmd == (at + 1)->text;
@@ -233,23 +257,11 @@ TEST(DaemonEndToEnd, KillWhilePausedForTheMeshThenRestartResumesOnTheSamePrinter
                                              "plate-done", "done"};
   EXPECT_EQ(milestones(events), expected);
   // One boot, no reset: the printer kept its position and heat; every file command ran once.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  const auto trace = read_trace(daemon.sim_trace());
-  int boots = 0, resets = 0;
-  std::vector<std::string> executed;
-  for (const auto& record : trace) {
-    if (record["type"] == "event" && record["event"] == "boot") ++boots;
-    if (record["type"] == "event" && record["event"] == "reset") ++resets;
-    if (record["type"] == "cmd") executed.push_back(record["cmd"]);
-  }
-  EXPECT_EQ(boots, 1);
-  EXPECT_EQ(resets, 0);
-  // The file's commands appear in the trace in order (host sequences in between).
+  const auto trace = settled_trace(daemon.sim_trace());
+  EXPECT_EQ(trace_events(trace, "boot"), 1);
+  EXPECT_EQ(trace_events(trace, "reset"), 0);
   const auto commands = file_commands(plate_gcode(daemon, id, 1));
-  std::size_t next = 0;
-  for (const auto& cmd : executed)
-    if (next < commands.size() && cmd == commands[next].text) ++next;
-  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(executed_in_order(trace, commands), commands.size());
 }
 
 TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff) {
@@ -262,10 +274,9 @@ TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff
   daemon.start();
   daemon.wait_status(id, "paused", std::chrono::seconds(10));
   // Parked at standby: the heaters are still on.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   std::size_t commands_before = 0;
   json parked;
-  for (const auto& record : read_trace(daemon.sim_trace())) {
+  for (const auto& record : settled_trace(daemon.sim_trace())) {
     if (record["type"] != "cmd") continue;
     ++commands_before;
     parked = record;
@@ -288,16 +299,12 @@ TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff
 
   // The same printer, never reset: after the restart only the position check and the cancel
   // G-code ran, nothing was extruded, and both heaters ended off.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
-  const auto trace = read_trace(daemon.sim_trace());
-  int boots = 0, resets = 0;
+  const auto trace = settled_trace(daemon.sim_trace());
   std::size_t seen = 0;
   double e_total_at_pause = -1;
   bool hotend_off = false, bed_off = false;
   json last;
   for (const auto& record : trace) {
-    if (record["type"] == "event" && record["event"] == "boot") ++boots;
-    if (record["type"] == "event" && record["event"] == "reset") ++resets;
     if (record["type"] != "cmd") continue;
     if (++seen == commands_before) e_total_at_pause = record["e_total"].get<double>();
     if (seen <= commands_before) continue;
@@ -307,8 +314,8 @@ TEST(DaemonEndToEnd, CancellingAPauseRecoveredAfterARestartSwitchesTheHeatersOff
     if (cmd.rfind("M140 S0", 0) == 0) bed_off = true;
     last = record;
   }
-  EXPECT_EQ(boots, 1);
-  EXPECT_EQ(resets, 0);
+  EXPECT_EQ(trace_events(trace, "boot"), 1);
+  EXPECT_EQ(trace_events(trace, "reset"), 0);
   EXPECT_TRUE(hotend_off);
   EXPECT_TRUE(bed_off);
   ASSERT_FALSE(last.is_null());
@@ -335,7 +342,7 @@ TEST(DaemonEndToEnd, APrinterResetWhileTheDaemonWasDownEndsThePausedJobInterrupt
   const auto message = job["message"].get<std::string>();
   EXPECT_NE(message.find("park"), std::string::npos) << message;
   // Nothing after the pause was sent to the new printer: no extrusion at all.
-  for (const auto& record : read_trace(daemon.sim_trace())) {
+  for (const auto& record : settled_trace(daemon.sim_trace())) {
     if (record["type"] != "cmd") continue;
     EXPECT_EQ(record["e_total"].get<double>(), 0.0) << record.dump();
   }
@@ -360,13 +367,8 @@ TEST(DaemonEndToEnd, AStopWhilePrintingParksThePlateAndItResumesAfterTheRestart)
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   daemon.wait_status(id, "done");
   // Every file command reached the printer once, in order, across the restart.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   const auto commands = file_commands(plate_gcode(daemon, id, 1));
-  std::size_t next = 0;
-  for (const auto& record : read_trace(daemon.sim_trace()))
-    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
-      ++next;
-  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(executed_in_order(settled_trace(daemon.sim_trace()), commands), commands.size());
 }
 
 TEST(DaemonEndToEnd, AGcodeJobIsStreamedAsGivenWithItsMeshPause) {
@@ -482,13 +484,8 @@ TEST(DaemonEndToEnd, AJobWaitsForAnUnpluggedPrinterAndStartsWhenItAppears) {
       "submitted", "preparing", "prepared", "waiting-for-printer", "started", "plate-done", "done"};
   EXPECT_EQ(milestones(events), expected);
   // Every file command reached the printer once, in order.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   const auto commands = file_commands(plate_gcode(daemon, id, 1));
-  std::size_t next = 0;
-  for (const auto& record : read_trace(port_dir / "trace.jsonl"))
-    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
-      ++next;
-  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(executed_in_order(settled_trace(port_dir / "trace.jsonl"), commands), commands.size());
   EXPECT_EQ(daemon.call("printer.status", {{"printer", "mk4"}})["link_error"], nullptr);
 }
 
@@ -539,13 +536,9 @@ TEST(DaemonEndToEnd, APrinterSwitchedOffBetweenPlatesIsWaitedForBeforeTheNextPla
       "resumed",   "plate-done", "awaiting-bed-clear", "confirmed", "started", "paused",
       "confirmed", "resumed",    "plate-done",         "done"};
   EXPECT_EQ(milestones(events), expected);
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   const auto commands = file_commands(plate_gcode(daemon, id, 2));
-  std::size_t next = 0;
-  for (const auto& record : read_trace(port_dir / "trace-2.jsonl"))
-    if (record["type"] == "cmd" && next < commands.size() && record["cmd"] == commands[next].text)
-      ++next;
-  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(executed_in_order(settled_trace(port_dir / "trace-2.jsonl"), commands),
+            commands.size());
 }
 
 TEST(DaemonEndToEnd, APrinterThatStopsAnsweringPausesUntilTheOperatorResumes) {
@@ -585,15 +578,8 @@ TEST(DaemonEndToEnd, APrinterThatStopsAnsweringPausesUntilTheOperatorResumes) {
     }
   }
   // Nothing was lost or doubled across the silence.
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
   const auto commands = file_commands(plate_gcode(daemon, id, 1));
-  std::vector<std::string> executed;
-  for (const auto& record : read_trace(daemon.sim_trace()))
-    if (record["type"] == "cmd") executed.push_back(record["cmd"]);
-  std::size_t next = 0;
-  for (const auto& cmd : executed)
-    if (next < commands.size() && cmd == commands[next].text) ++next;
-  EXPECT_EQ(next, commands.size());
+  EXPECT_EQ(executed_in_order(settled_trace(daemon.sim_trace()), commands), commands.size());
 }
 
 TEST(DaemonEndToEnd, TenSubscribersReceiveEveryEvent) {
