@@ -14,6 +14,7 @@
 #include "daemon/job_preparer.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/rpc_error.hpp"
+#include "printer/atomic_file_set.hpp"
 #include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 
@@ -117,15 +118,10 @@ void Daemon::load_bed_state() {
 void Daemon::set_bed_clear(const std::string& printer, bool clear) {
   if (bed_clear_[printer] == clear) return;
   bed_clear_[printer] = clear;
-  const auto dir = config_.state_dir / "printers";
-  std::filesystem::create_directories(dir);
-  const auto path = dir / (printer + ".json");
-  const auto temp = dir / ("." + printer + ".json.tmp");
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << nlohmann::json{{"bed_clear", clear}}.dump() << "\n";
-  }
-  std::filesystem::rename(temp, path);
+  // Durable like the journal: after a power cut a bed with a print on it must not read clear.
+  printer::AtomicFileSet files(config_.state_dir / "printers");
+  files.open(printer + ".json") << nlohmann::json{{"bed_clear", clear}}.dump() << "\n";
+  files.commit();
 }
 
 void Daemon::recover_jobs() {

@@ -14,6 +14,8 @@
 #include <thread>
 #include <vector>
 
+#include "printer/atomic_file_set.hpp"
+
 namespace zipfab::daemon {
 
 namespace {
@@ -147,12 +149,9 @@ std::filesystem::path SimProcess::ensure_running() {
           fmt::format("simulated printer {}: {} made no pty within 10 s", printer_, program));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  const auto temp = pid_path_.string() + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::trunc);
-    out << pid << "\n";
-  }
-  std::filesystem::rename(temp, pid_path_);
+  printer::AtomicFileSet files(pid_path_.parent_path());
+  files.open(pid_path_.filename().string()) << pid << "\n";
+  files.commit();
   return link_path_;
 }
 
