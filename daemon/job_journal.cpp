@@ -66,17 +66,23 @@ void write_all(int fd, std::string_view data, const fs::path& path) {
   }
 }
 
-std::string read_whole(const fs::path& path) {
-  Fd fd{open_or_throw(path, O_RDONLY, "cannot open")};
-  std::string text;
+// Hands `fd`'s bytes to `sink` chunk by chunk, to the end of the file.
+template <typename Sink>
+void read_chunks(int fd, const fs::path& path, Sink&& sink) {
   char buffer[65536];
   for (;;) {
-    ssize_t count = ::read(fd.fd, buffer, sizeof buffer);
+    ssize_t count = ::read(fd, buffer, sizeof buffer);
     if (count < 0 && errno == EINTR) continue;
     if (count < 0) fail_errno(path, "cannot read");
     if (count == 0) break;
-    text.append(buffer, static_cast<std::size_t>(count));
+    sink(std::string_view(buffer, static_cast<std::size_t>(count)));
   }
+}
+
+std::string read_whole(const fs::path& path) {
+  Fd fd{open_or_throw(path, O_RDONLY, "cannot open")};
+  std::string text;
+  read_chunks(fd.fd, path, [&](std::string_view chunk) { text.append(chunk); });
   return text;
 }
 
@@ -227,14 +233,7 @@ JobJournal JobJournal::create(const fs::path& jobs_dir, long long id, const std:
   // Open the source first: a missing input must not leave a job directory behind.
   Fd source{open_or_throw(input, O_RDONLY, "cannot open")};
   auto [dir, fd] = make_job_dir(jobs_dir, id, file_name, [&](int to, const fs::path& path) {
-    char buffer[65536];
-    for (;;) {
-      ssize_t count = ::read(source.fd, buffer, sizeof buffer);
-      if (count < 0 && errno == EINTR) continue;
-      if (count < 0) fail_errno(input, "cannot read");
-      if (count == 0) break;
-      write_all(to, std::string_view(buffer, static_cast<std::size_t>(count)), path);
-    }
+    read_chunks(source.fd, input, [&](std::string_view chunk) { write_all(to, chunk, path); });
   });
   JobJournal journal(dir, id);
   journal.events_fd_ = fd;
