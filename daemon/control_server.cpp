@@ -14,6 +14,7 @@
 #include <boost/asio/write.hpp>
 #include <cerrno>
 #include <chrono>
+#include <climits>
 #include <cstring>
 #include <deque>
 #include <map>
@@ -21,6 +22,7 @@
 #include <vector>
 
 #include "daemon/rpc_error.hpp"
+#include "daemon/rpc_line.hpp"
 
 namespace zipfab::daemon {
 
@@ -38,51 +40,6 @@ std::string group_name(gid_t group) {
   }
   return "gid " + std::to_string(group);
 }
-
-// Replies may carry strings from files (names, messages); never let bad UTF-8 throw here.
-std::string dump(const Json& value) {
-  return value.dump(-1, ' ', false, Json::error_handler_t::replace);
-}
-
-// The envelope is written by hand to keep the field order of the protocol document
-// (nlohmann::json sorts keys): {"jsonrpc":"2.0","id":..,"result"|"error":..}.
-std::string reply_line(const Json& id, const char* kind, const Json& body) {
-  return "{\"jsonrpc\":\"2.0\",\"id\":" + dump(id) + ",\"" + kind + "\":" + dump(body) + "}\n";
-}
-
-std::string error_line(const Json& id, int code, const std::string& message,
-                       const Json& data = nullptr) {
-  return reply_line(id, "error", RpcError(code, message, data).to_json());
-}
-
-// Nesting depth of a JSON text (brackets outside strings). Requests nested deeper are refused
-// before parsing: copying or dumping a json value recurses once per level.
-std::size_t nesting_depth(const std::string& text) {
-  std::size_t depth = 0;
-  std::size_t deepest = 0;
-  bool in_string = false;
-  bool escaped = false;
-  for (char c : text) {
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      deepest = std::max(deepest, ++depth);
-    } else if ((c == ']' || c == '}') && depth > 0) {
-      --depth;
-    }
-  }
-  return deepest;
-}
-
-constexpr std::size_t kMaxNestingDepth = 64;
 
 // True when a live process accepts connections on the Unix socket at `path`.
 bool someone_listens(const std::filesystem::path& path) {
@@ -265,9 +222,10 @@ void ControlServer::Impl::on_accept(stream_protocol::socket socket) {
                  group_name(*options.group));
     connection->close_after_write = true;
     send(connection,
-         error_line(nullptr, rpc_code::permission_denied,
-                    "permission denied: uid " + std::to_string(connection->peer.uid) + " (" +
-                        connection->peer.user + ") is not in group " + group_name(*options.group)));
+         rpc_error_line(nullptr, rpc_code::permission_denied,
+                        "permission denied: uid " + std::to_string(connection->peer.uid) + " (" +
+                            connection->peer.user + ") is not in group " +
+                            group_name(*options.group)));
     return;
   }
   read(connection);
@@ -305,7 +263,7 @@ void ControlServer::Impl::on_read(const ConnectionPtr& connection, std::size_t b
     if (length > 0 && connection->input[newline - 1] == '\r') --length;
     if (length > options.max_line_bytes) {
       connection->close_after_write = true;
-      send(connection, error_line(nullptr, rpc_code::request_too_large, too_large));
+      send(connection, rpc_error_line(nullptr, rpc_code::request_too_large, too_large));
       return;
     }
     std::string line = connection->input.substr(begin, length);
@@ -318,100 +276,26 @@ void ControlServer::Impl::on_read(const ConnectionPtr& connection, std::size_t b
   connection->scanned = connection->input.size();
   if (connection->input.size() > options.max_line_bytes) {
     connection->close_after_write = true;
-    send(connection, error_line(nullptr, rpc_code::request_too_large, too_large));
+    send(connection, rpc_error_line(nullptr, rpc_code::request_too_large, too_large));
     return;
   }
   read(connection);
 }
 
 void ControlServer::Impl::handle_line(const ConnectionPtr& connection, const std::string& line) {
-  if (nesting_depth(line) > kMaxNestingDepth) {
-    send(connection, error_line(nullptr, rpc_code::parse_error,
-                                "parse error: JSON nested deeper than " +
-                                    std::to_string(kMaxNestingDepth) + " levels"));
-    return;
-  }
-  Json request;
-  try {
-    request = Json::parse(line);
-  } catch (const Json::parse_error& e) {
-    // Drop nlohmann's "[json.exception.parse_error.101] " prefix.
-    std::string message = e.what();
-    if (auto end = message.find("] ");
-        message.rfind("[json.exception", 0) == 0 && end != std::string::npos) {
-      message.erase(0, end + 2);
-    }
-    send(connection, error_line(nullptr, rpc_code::parse_error, message));
-    return;
-  }
-  if (!request.is_object()) {
-    send(connection,
-         error_line(nullptr, rpc_code::invalid_request, "invalid request: not a JSON object"));
-    return;
-  }
-  const bool is_notification = !request.contains("id");
-  Json id = nullptr;
-  if (!is_notification) {
-    const Json& given = request["id"];
-    if (!given.is_number() && !given.is_string() && !given.is_null()) {
-      send(connection, error_line(nullptr, rpc_code::invalid_request,
-                                  "invalid request: id must be a number, a string or null"));
-      return;
-    }
-    id = given;
-  }
-  auto jsonrpc = request.find("jsonrpc");
-  if (jsonrpc == request.end() || *jsonrpc != "2.0") {
-    send(connection,
-         error_line(id, rpc_code::invalid_request, "invalid request: \"jsonrpc\" must be \"2.0\""));
-    return;
-  }
-  auto method = request.find("method");
-  if (method == request.end() || !method->is_string()) {
-    send(connection,
-         error_line(id, rpc_code::invalid_request, "invalid request: \"method\" must be a string"));
-    return;
-  }
-  Json params = Json::object();
-  if (auto given = request.find("params"); given != request.end() && !given->is_null()) {
-    if (!given->is_object()) {
-      if (!is_notification) {
-        send(connection, error_line(id, rpc_code::invalid_params, "params must be an object"));
-      }
-      return;
-    }
-    params = std::move(*given);
-  }
-
-  Json body;
-  const char* kind = "result";
-  try {
-    const std::string& name = method->get_ref<const std::string&>();
-    if (name == "events.subscribe") {
-      body = subscribe(connection, params);
-    } else {
-      RpcCall call{name, std::move(params), connection->peer, connection->id};
-      body = handler(call);
-    }
-  } catch (const RpcError& e) {
-    kind = "error";
-    body = e.to_json();
-  } catch (const std::exception& e) {
-    kind = "error";
-    body = RpcError(rpc_code::internal_error, std::string("internal error: ") + e.what()).to_json();
-  } catch (...) {
-    kind = "error";
-    body = RpcError(rpc_code::internal_error, "internal error").to_json();
-  }
+  auto reply = answer_rpc_line(line, connection->peer, connection->id, [&](const RpcCall& call) {
+    return call.method == "events.subscribe" ? subscribe(connection, call.params) : handler(call);
+  });
   // The handler may have stopped the server or dropped this client.
-  if (is_notification || connection->closed) return;
-  send(connection, reply_line(id, kind, body));
+  if (reply && !connection->closed) send(connection, std::move(*reply));
 }
 
 Json ControlServer::Impl::subscribe(const ConnectionPtr& connection, const Json& params) {
   std::optional<long long> job;
   if (auto given = params.find("job"); given != params.end() && !given->is_null()) {
-    if (!given->is_number_integer()) {
+    if (!given->is_number_integer() ||
+        (given->is_number_unsigned() &&
+         given->get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX))) {
       throw RpcError(rpc_code::invalid_params, "job must be an integer job id");
     }
     job = given->get<long long>();
@@ -487,8 +371,7 @@ void ControlServer::stop() {
 }
 
 void ControlServer::notify(const std::string& method, const nlohmann::json& params) {
-  const std::string line =
-      "{\"jsonrpc\":\"2.0\",\"method\":" + dump(method) + ",\"params\":" + dump(params) + "}\n";
+  const std::string line = rpc_notification_line(method, params);
   const bool for_every_job = method == "notify.status";
   std::optional<long long> job;
   if (auto given = params.find("job"); given != params.end() && given->is_number_integer()) {

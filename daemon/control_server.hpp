@@ -15,6 +15,7 @@
 #include <string>
 
 #include "daemon/peer_credentials.hpp"
+#include "daemon/rpc_line.hpp"
 
 namespace zipfab::daemon {
 
@@ -26,20 +27,12 @@ struct ControlServerOptions {
   std::size_t max_queued_bytes = 8 << 20;  // a subscriber this far behind is dropped
 };
 
-// What a method handler sees of the client that called it.
-struct RpcCall {
-  std::string method;
-  nlohmann::json params;  // object (an absent params is {}); arrays are refused as -32602
-  PeerCredentials peer;
-  std::uint64_t client_id = 0;
-};
-
 // Single-threaded: call every member on the io_context's thread (or while it is not running).
 class ControlServer {
  public:
   // Runs on the io_context's thread; throws RpcError for an error reply; any other exception
-  // becomes -32603 with its what(). `events.subscribe` is answered by the server itself.
-  using Handler = std::function<nlohmann::json(const RpcCall& call)>;
+  // becomes -32603 (rpc_line.hpp). `events.subscribe` is answered by the server itself.
+  using Handler = RpcHandler;
 
   ControlServer(boost::asio::io_context& io, ControlServerOptions options, Handler handler);
   ~ControlServer();

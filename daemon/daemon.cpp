@@ -7,6 +7,7 @@
 
 #include <boost/asio/post.hpp>
 #include <cerrno>
+#include <climits>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -15,6 +16,8 @@
 #include "daemon/job_state_machine.hpp"
 #include "daemon/rpc_error.hpp"
 #include "printer/atomic_file_set.hpp"
+#include "profiles/contained.hpp"
+#include "profiles/excerpt.hpp"
 #include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 
@@ -246,7 +249,11 @@ int Daemon::run() {
   schedule();
   tick();
   notifier_.ready(fmt::format("{} printer(s), {} job(s)", config_.printers.size(), jobs_.size()));
-  io_.run();
+  // Every handler contains its own failures; this is the last net, so that one that slipped
+  // through costs its own step, not every printer's print.
+  for (;;) {
+    if (contained("zipfabd: an event-loop handler", [this] { io_.run(); })) break;
+  }
   return exit_code_;
 }
 
@@ -288,6 +295,11 @@ void Daemon::post_work(std::function<void()> work) {
   work_ready_.notify_one();
 }
 
+void Daemon::post_contained(std::string what, std::function<void()> work) {
+  boost::asio::post(io_,
+                    [what = std::move(what), work = std::move(work)] { contained(what, work); });
+}
+
 void Daemon::worker_loop() {
   while (true) {
     std::function<void()> work;
@@ -298,7 +310,7 @@ void Daemon::worker_loop() {
       work = std::move(work_.front());
       work_.pop_front();
     }
-    work();
+    contained("zipfabd: the worker thread", work);
   }
 }
 
@@ -312,20 +324,25 @@ void Daemon::prepare(JobEntry& entry) {
   auto cancelled = entry.cancelled;
   post_work([this, id, kind, input, options, printer, dir, cancelled] {
     if (*cancelled) return;
-    boost::asio::post(io_, [this, id] {
+    post_contained(fmt::format("job {}: preparing", id), [this, id] {
       auto it = jobs_.find(id);
       if (it != jobs_.end() && it->second.job.status == JobStatus::queued)
         record(it->second, "preparing", JobStatus::preparing);
     });
+    std::string failure;
     try {
       auto plates = JobPreparer::prepare(kind, input, options, printer, dir);
-      boost::asio::post(io_, [this, id, plates = std::move(plates)]() mutable {
-        on_prepared(id, std::move(plates));
-      });
+      post_contained(
+          fmt::format("job {}: prepared", id),
+          [this, id, plates = std::move(plates)]() mutable { on_prepared(id, std::move(plates)); });
+      return;
     } catch (const std::exception& error) {
-      std::string message = error.what();
-      boost::asio::post(io_, [this, id, message] { on_prepare_failed(id, message); });
+      failure = error.what();
+    } catch (...) {
+      failure = "preparing failed with an exception that is not a std::exception";
     }
+    post_contained(fmt::format("job {}: preparing failed", id),
+                   [this, id, failure] { on_prepare_failed(id, failure); });
   });
 }
 
@@ -575,7 +592,7 @@ nlohmann::json Daemon::dispatch(const RpcCall& call) {
                    fmt::format("method not found: '{}' (methods: daemon.info, printers.list, "
                                "printer.status, job.submit, job.list, job.get, job.pause, "
                                "job.resume, job.cancel, events.subscribe)",
-                               call.method));
+                               excerpt(call.method)));
   }
   if (stopping_ && (call.method == "job.submit" || call.method == "job.resume"))
     throw RpcError(rpc_code::wrong_state, "zipfabd is stopping");
@@ -608,7 +625,7 @@ std::string Daemon::printer_param(const RpcCall& call, bool required) {
     for (const auto& printer : config_.printers)
       names += (names.empty() ? "" : ", ") + printer.name;
     throw RpcError(rpc_code::not_found,
-                   fmt::format("no printer named '{}' (printers: {})", name, names));
+                   fmt::format("no printer named '{}' (printers: {})", excerpt(name), names));
   }
   return name;
 }
@@ -732,7 +749,10 @@ Daemon::JobEntry& Daemon::job_param(const RpcCall& call) {
   auto it = call.params.find("job");
   if (it != call.params.end() && !it->is_null()) {
     long long id = 0;
-    if (it->is_number_integer()) {
+    if (it->is_number_unsigned() &&
+        it->get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX)) {
+      throw RpcError(rpc_code::invalid_params, "job: expected a job number");
+    } else if (it->is_number_integer()) {
       id = it->get<long long>();
     } else if (it->is_string()) {
       try {
@@ -769,36 +789,40 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
     if (file_name.empty())
       throw RpcError(rpc_code::invalid_params, "file_name: required with content_base64");
   } else {
+    // The file system would read only up to a NUL: "/etc/passwd\u0000.gcode" is /etc/passwd.
+    if (path.find('\0') != std::string::npos)
+      throw RpcError(rpc_code::invalid_params, "path: contains a NUL character");
     if (!std::filesystem::path(path).is_absolute())
       throw RpcError(rpc_code::invalid_params,
                      fmt::format("path: '{}' is not absolute (the daemon has its own working "
                                  "directory)",
-                                 path));
+                                 excerpt(path)));
     std::ifstream probe(path, std::ios::binary);
     if (!probe || std::filesystem::is_directory(path))
       throw RpcError(rpc_code::invalid_params,
-                     fmt::format("path: cannot read {}: {}", path,
+                     fmt::format("path: cannot read {}: {}", excerpt(path),
                                  std::filesystem::is_directory(path) ? "is a directory"
                                                                      : std::strerror(errno)));
     if (file_name.empty()) file_name = std::filesystem::path(path).filename().string();
   }
-  if (file_name.find('/') != std::string::npos || file_name == "." || file_name == "..")
+  if (file_name.find('/') != std::string::npos || file_name.find('\0') != std::string::npos ||
+      file_name == "." || file_name == ".." || file_name.size() > 200)
     throw RpcError(rpc_code::invalid_params,
-                   fmt::format("file_name: '{}' is not a file name", file_name));
+                   fmt::format("file_name: '{}' is not a file name", excerpt(file_name)));
 
   std::optional<JobKind> kind;
   if (std::string text = param_string(call, "kind", false); !text.empty()) {
     kind = job_kind_from(text);
     if (!kind)
       throw RpcError(rpc_code::invalid_params,
-                     fmt::format("kind: '{}' is not design, stl or gcode", text));
+                     fmt::format("kind: '{}' is not design, stl or gcode", excerpt(text)));
   } else {
     kind = job_kind_for_file(file_name);
     if (!kind)
       throw RpcError(rpc_code::invalid_params,
                      fmt::format("kind: cannot tell the kind of '{}' from its extension (.yaml, "
                                  ".stl, .gcode): give kind",
-                                 file_name));
+                                 excerpt(file_name)));
   }
 
   nlohmann::json options = nlohmann::json::object();
@@ -823,6 +847,7 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
     options["set"] = *it;
   }
   std::string name = param_string(call, "name", false);
+  if (name.size() > 200) throw RpcError(rpc_code::invalid_params, "name: longer than 200 bytes");
   if (name.empty()) name = std::filesystem::path(file_name).stem().string();
 
   const long long id = next_id_++;
@@ -890,9 +915,9 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
   const std::string confirm_text = param_string(call, "confirm", true);
   const auto confirm = confirmation_from(confirm_text);
   if (!confirm)
-    throw RpcError(
-        rpc_code::invalid_params,
-        fmt::format("confirm: '{}' is not mesh-placed, bed-cleared or resume", confirm_text));
+    throw RpcError(rpc_code::invalid_params,
+                   fmt::format("confirm: '{}' is not mesh-placed, bed-cleared or resume",
+                               excerpt(confirm_text)));
   auto& entry = job_param(call);
   auto& job = entry.job;
   const auto needed = confirmation_needed(job.status, job.pause_reason());
@@ -1006,7 +1031,19 @@ nlohmann::json Daemon::job_cancel(const RpcCall& call) {
 // ---- time and stopping ------------------------------------------------------------------------
 
 void Daemon::tick() {
-  const auto now = Clock::now();
+  bool stop_now = false;
+  contained("zipfabd: the 1 s tick", [&] { stop_now = tick_step(Clock::now()); });
+  if (stop_now) {
+    finish_stop();
+    return;
+  }
+  tick_timer_.expires_after(std::chrono::milliseconds(stopping_ ? 100 : 1000));
+  tick_timer_.async_wait([this](const boost::system::error_code& error) {
+    if (!error) tick();
+  });
+}
+
+bool Daemon::tick_step(Clock::time_point now) {
   if (auto interval = notifier_.watchdog_interval();
       interval && now - last_watchdog_ >= *interval) {
     notifier_.ping();  // from the event loop: a stuck loop stops the pings
@@ -1019,20 +1056,11 @@ void Daemon::tick() {
     return item.second.job.status == JobStatus::ready && !item.second.waiting_for_printer.empty();
   });
   if (waiting && !stopping_) schedule();  // try the ports of offline printers again
-  if (stopping_) {
-    bool printing = false;
-    for (auto& [id, entry] : jobs_) {
-      if (entry.streaming && entry.job.status == JobStatus::printing) printing = true;
-    }
-    if (!printing || now >= stop_deadline_) {
-      finish_stop();
-      return;
-    }
-  }
-  tick_timer_.expires_after(std::chrono::milliseconds(stopping_ ? 100 : 1000));
-  tick_timer_.async_wait([this](const boost::system::error_code& error) {
-    if (!error) tick();
+  if (!stopping_) return false;
+  const bool printing = std::any_of(jobs_.begin(), jobs_.end(), [](const auto& item) {
+    return item.second.streaming && item.second.job.status == JobStatus::printing;
   });
+  return !printing || now >= stop_deadline_;
 }
 
 void Daemon::begin_stop() {
@@ -1042,13 +1070,16 @@ void Daemon::begin_stop() {
   spdlog::info("zipfabd: stopping");
   // A printing plate is paused (parked, heaters at standby) so that it can resume after the
   // restart; a plate that cannot park within 30 s is recorded as interrupted.
-  for (auto& [id, entry] : jobs_) {
+  for (auto& item : jobs_) {
+    auto& entry = item.second;  // not a structured binding: lambdas capture it (clang 14)
     if (entry.streaming && entry.job.status == JobStatus::printing) {
       sessions_.at(entry.job.printer)->pause();
-      record(entry, "requested", entry.job.status,
-             {{"action", "pause"},
-              {"user", {{"name", "zipfabd"}, {"reason", "the daemon is stopping"}}},
-              {"plate", entry.job.plate}});
+      contained(fmt::format("job {}: recording the pause for the stop", item.first), [&] {
+        record(entry, "requested", entry.job.status,
+               {{"action", "pause"},
+                {"user", {{"name", "zipfabd"}, {"reason", "the daemon is stopping"}}},
+                {"plate", entry.job.plate}});
+      });
     }
   }
   stop_deadline_ = Clock::now() + std::chrono::seconds(30);
@@ -1060,13 +1091,16 @@ void Daemon::begin_stop() {
 }
 
 void Daemon::finish_stop() {
-  for (auto& [id, entry] : jobs_) {
+  for (auto& item : jobs_) {
+    auto& entry = item.second;
     if (entry.streaming && entry.job.status == JobStatus::printing) {
-      record(entry, "interrupted", JobStatus::interrupted,
-             {{"message", "zipfabd stopped before the plate could be parked"},
-              {"plate", entry.job.plate},
-              {"last_acked_line", entry.job.last_acked_line},
-              {"last_acked_layer", entry.job.last_acked_layer}});
+      contained(fmt::format("job {}: recording the interruption", item.first), [&] {
+        record(entry, "interrupted", JobStatus::interrupted,
+               {{"message", "zipfabd stopped before the plate could be parked"},
+                {"plate", entry.job.plate},
+                {"last_acked_line", entry.job.last_acked_line},
+                {"last_acked_layer", entry.job.last_acked_layer}});
+      });
     }
   }
   // A simulator keeps running while a job on it is paused: it resumes after the restart.

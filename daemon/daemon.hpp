@@ -105,10 +105,14 @@ class Daemon : public PrinterSessionListener {
   void begin_stop();
   void finish_stop();
   void tick();
+  // One tick's work; true when a stop may finish (no plate is printing, or the deadline passed).
+  bool tick_step(std::chrono::steady_clock::time_point now);
 
   // The worker thread: preparing jobs (slicing) off the event loop.
   void worker_loop();
   void post_work(std::function<void()> work);
+  // Posts `work` to the event loop; an exception it throws is logged with `what`.
+  void post_contained(std::string what, std::function<void()> work);
 
   DaemonConfig config_;
   boost::asio::io_context io_;

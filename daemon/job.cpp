@@ -12,6 +12,7 @@
 
 #include "daemon/job_state_machine.hpp"
 #include "daemon/utc_time.hpp"
+#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 
@@ -91,7 +92,7 @@ void apply_event(Job& job, const Json& event) {
       job.id != 0 || !field("job").is_number_integer() ? job.id : field("job").get<long long>();
   const auto fail = [&](const std::string& what) {
     return std::runtime_error(
-        fmt::format("job {}: journal event {} ({}): {}", job_id, seq, type, what));
+        fmt::format("job {}: journal event {} ({}): {}", job_id, seq, excerpt(type), what));
   };
   static const std::array<std::string_view, 22> known{"submitted",
                                                       "preparing",
@@ -123,7 +124,8 @@ void apply_event(Job& job, const Json& event) {
     const auto state_item = event.find("state");
     if (state_item == event.end() || !state_item->is_string()) throw fail("has no \"state\"");
     const auto next = job_status_from(state_item->get<std::string>());
-    if (!next) throw fail(fmt::format("unknown state '{}'", state_item->get<std::string>()));
+    if (!next)
+      throw fail(fmt::format("unknown state '{}'", excerpt(state_item->get<std::string>())));
     // The first event sets the state; any other may keep it (a layer while printing) or must be
     // a transition of the state machine.
     const bool first = type == "submitted";
@@ -146,7 +148,8 @@ void apply_event(Job& job, const Json& event) {
       take(event, "printer", job.printer);
       if (auto item = event.find("kind"); item != event.end()) {
         auto parsed = job_kind_from(item->get<std::string>());
-        if (!parsed) throw fail(fmt::format("unknown kind '{}'", item->get<std::string>()));
+        if (!parsed)
+          throw fail(fmt::format("unknown kind '{}'", excerpt(item->get<std::string>())));
         job.kind = *parsed;
       }
       take(event, "input", job.input);
@@ -187,7 +190,7 @@ void apply_event(Job& job, const Json& event) {
       const auto reason_text = event.at("reason").get<std::string>();
       const auto reason = pause_reason_from(reason_text);
       if (!reason || *reason == PauseReason::none)
-        throw fail(fmt::format("unknown pause reason '{}'", reason_text));
+        throw fail(fmt::format("unknown pause reason '{}'", excerpt(reason_text)));
       record.reason = *reason;
       take(event, "message", record.message);
       take(event, "layer", record.layer);

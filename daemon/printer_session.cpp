@@ -7,6 +7,7 @@
 
 #include "daemon/job_preparer.hpp"
 #include "printer/port_lister.hpp"
+#include "profiles/contained.hpp"
 
 namespace zipfab::daemon {
 
@@ -88,7 +89,10 @@ PrinterSession::~PrinterSession() {
 }
 
 void PrinterSession::post(std::function<void()> work) {
-  boost::asio::post(io_, std::move(work));
+  // What the streamer reports runs on the event loop: a failure there must not end zipfabd.
+  boost::asio::post(io_, [name = config_.name, work = std::move(work)] {
+    contained("printer " + name + ": handling what the streamer reported", work);
+  });
 }
 
 bool PrinterSession::busy() const {
@@ -208,6 +212,10 @@ void PrinterSession::stream(PlateRun run) {
   } catch (const std::exception& error) {
     final.state = printer::JobState::failed;
     final.message = error.what();
+    drop_link = true;
+  } catch (...) {
+    final.state = printer::JobState::failed;
+    final.message = "the streamer failed with an exception that is not a std::exception";
     drop_link = true;
   }
   if (!final.message.empty())

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "printer/reply_parser.hpp"
+#include "profiles/contained.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {
@@ -502,7 +503,8 @@ void Streamer::handle_line(const std::string& line) {
       std::lock_guard lock(mutex_);
       temps_.update(*reply.temperatures, now);
     }
-    if (observer_) observer_->on_temperatures(temps_);
+    if (observer_)
+      contained("streamer: on_temperatures", [&] { observer_->on_temperatures(temps_); });
   }
   if (reply.kind != ReplyKind::temperature && reply.kind != ReplyKind::wait) {
     last_heard_ = now;
@@ -591,7 +593,10 @@ void Streamer::ack_front() {
     job_.bytes_acked = entry.source->end_offset;
     acked = ++job_.commands_acked;
   }
-  if (observer_) observer_->on_acked(entry.source->file_line, entry.source->layer, acked);
+  if (observer_) {
+    contained("streamer: on_acked",
+              [&] { observer_->on_acked(entry.source->file_line, entry.source->layer, acked); });
+  }
 }
 
 void Streamer::ack_through_number(std::int64_t n) {
@@ -819,7 +824,7 @@ void Streamer::stall(const std::string& why) {
     event.message = job_.message;
     event.layer = job_.last_acked_layer;
     event.last_acked_file_line = job_.last_acked_file_line;
-    observer_->on_paused(event);
+    contained("streamer: on_paused", [&] { observer_->on_paused(event); });
   }
 }
 
@@ -995,7 +1000,7 @@ void Streamer::enter_paused() {
   next_watch_ = Clock::now() + seconds(options_.paused_poll_s);
   pause_event_.last_acked_file_line = job_.last_acked_file_line;
   set_state(JobState::paused, pause_reason_, pause_event_.message);
-  if (observer_) observer_->on_paused(pause_event_);
+  if (observer_) contained("streamer: on_paused", [&] { observer_->on_paused(pause_event_); });
 }
 
 void Streamer::begin_resume() {
@@ -1045,7 +1050,7 @@ void Streamer::set_state(JobState state, PauseReason reason, const std::string& 
     job_.message = text;
     copy = job_;
   }
-  if (observer_) observer_->on_state(copy);
+  if (observer_) contained("streamer: on_state", [&] { observer_->on_state(copy); });
 }
 
 void Streamer::finish(JobState state, const std::string& text) {
@@ -1058,7 +1063,7 @@ void Streamer::finish(JobState state, const std::string& text) {
 
 void Streamer::message(const std::string& text) {
   logger()->debug("{}", text);
-  if (observer_) observer_->on_message(text);
+  if (observer_) contained("streamer: on_message", [&] { observer_->on_message(text); });
 }
 
 }  // namespace zipfab::printer

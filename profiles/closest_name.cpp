@@ -27,6 +27,9 @@ std::string closest_name(std::string_view key, const std::vector<std::string_vie
   std::string_view best;
   std::size_t best_distance = 4;
   for (auto name : names) {
+    // The length difference bounds the distance from below: a 1 MB key costs nothing.
+    const std::size_t longer = std::max(key.size(), name.size());
+    if (longer - std::min(key.size(), name.size()) >= best_distance) continue;
     auto d = edit_distance(key, name);
     if (d < best_distance) best_distance = d, best = name;
   }

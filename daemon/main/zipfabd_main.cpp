@@ -5,13 +5,38 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <iostream>
+#include <string>
 
 #include "daemon/daemon.hpp"
 #include "daemon/daemon_config.hpp"
 #include "profiles/input_error.hpp"
 
+namespace {
+
+// The last word before an uncaught exception ends the process: what it was, in the log that
+// systemd keeps. The unit's Restart= then starts zipfabd again, and recovery finds the jobs.
+[[noreturn]] void on_terminate() {
+  std::string what = "std::terminate called without an active exception";
+  if (auto current = std::current_exception()) {
+    try {
+      std::rethrow_exception(current);
+    } catch (const std::exception& error) {
+      what = std::string("uncaught exception: ") + error.what();
+    } catch (...) {
+      what = "uncaught exception that is not a std::exception";
+    }
+  }
+  std::fprintf(stderr, "zipfabd: terminating: %s\n", what.c_str());
+  std::fflush(stderr);
+  std::abort();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  std::set_terminate(on_terminate);
   CLI::App app{"zipfabd: the zipfab print host — printers, job queue, journal, control socket"};
   std::string config_path = "/etc/zipfab/zipfabd.yaml";
   std::string state_dir, socket_path, log_level;

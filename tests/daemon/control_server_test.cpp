@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <stdexcept>
 #include <thread>
 
@@ -94,6 +95,8 @@ class ControlServerTest : public ::testing::Test {
     if (call.method == "echo") return call.params;
     if (call.method == "fail") throw RpcError(rpc_code::wrong_state, "wrong state");
     if (call.method == "boom") throw std::runtime_error("boom");
+    if (call.method == "throw.int") throw 42;                      // not a std::exception
+    if (call.method == "throw.json") return json::parse("1e400");  // out_of_range escapes
     if (call.method == "whoami") {
       json peer = call.peer.to_json();
       peer["client_id"] = call.client_id;
@@ -255,6 +258,71 @@ TEST_F(ControlServerTest, MalformedRequestsGetTheirCodeAndTheConnectionSurvives)
   client.send_raw(R"({"jsonrpc":"2.0","id":9,"method":"echo","params":[1]})"
                   "\n");
   EXPECT_EQ(raw_reply(client)["error"]["message"], "params must be an object");
+}
+
+// The line that used to end zipfabd, and its neighbours: numbers beyond a double, integers
+// beyond 64 bits, nesting at the limit, long and odd strings, handlers that throw anything.
+TEST_F(ControlServerTest, EdgeNumbersStringsAndNestingGetErrorsAndTheServerGoesOn) {
+  start_server();
+  ControlClient client(socket_path_);
+  struct Case {
+    std::string line;
+    int code;  // 0: a result
+    json id;
+    std::string message;  // exact when given
+  };
+  const std::string zeros(400, '0');
+  const std::vector<Case> cases = {
+      {R"({"jsonrpc":"2.0","id":1e400,"method":"echo"})", -32700, nullptr,
+       "number overflow parsing '1e400'"},
+      {R"({"jsonrpc":"2.0","id":-1e400,"method":"echo"})", -32700, nullptr,
+       "number overflow parsing '-1e400'"},
+      {R"({"jsonrpc":"2.0","id":1,"method":"echo","params":{"job":1e309}})", -32700, nullptr,
+       "number overflow parsing '1e309'"},
+      {R"({"jsonrpc":"2.0","id":1)" + zeros + R"(,"method":"echo"})", -32700, nullptr, ""},
+      {R"({"jsonrpc":"2.0","id":1e-400,"method":"echo"})", 0, 0.0, ""},
+      {R"({"jsonrpc":"2.0","id":18446744073709551615,"method":"echo"})", 0,
+       json(18446744073709551615ull), ""},
+      {R"({"jsonrpc":"2.0","id":-9223372036854775808,"method":"echo"})", 0,
+       json(std::numeric_limits<long long>::min()), ""},
+      {R"({"jsonrpc":"2.0","id":NaN,"method":"echo"})", -32700, nullptr, ""},
+      {R"({"jsonrpc":"2.0","id":Infinity,"method":"echo"})", -32700, nullptr, ""},
+      {R"({"jsonrpc":"2.0","id":"\ud800","method":"echo"})", -32700, nullptr, ""},
+      {R"({"jsonrpc":"2.0","id":"a\u0000b","method":"echo"})", 0, std::string("a\0b", 3), ""},
+      {R"({"jsonrpc":"2.0","id":3,"method":"throw.int"})", -32603, 3,
+       "internal error: unknown exception"},
+      {R"({"jsonrpc":"2.0","id":4,"method":"throw.json"})", -32603, 4, ""},
+      {R"({"jsonrpc":2.0,"id":5,"method":"echo"})", -32600, 5,
+       "invalid request: \"jsonrpc\" must be \"2.0\""},
+      {R"({"jsonrpc":"2.0","id":6,"id":7,"method":"echo"})", 0, 7, ""},
+      {std::string(64, '[') + std::string(64, ']'), -32600, nullptr,
+       "invalid request: not a JSON object"},
+      {R"({"jsonrpc":"2.0","id":8,"method":"echo","params":{"a":)" + std::string(62, '[') +
+           std::string(62, ']') + "}}",
+       0, 8, ""},
+      {R"({"jsonrpc":"2.0","id":9,"method":"echo","params":{"a":)" + std::string(64, '[') +
+           std::string(64, ']') + "}}",
+       -32700, nullptr, "parse error: JSON nested deeper than 64 levels"},
+      {"\"" + std::string(100000, 'x'), -32700, nullptr, ""},
+  };
+  for (const auto& c : cases) {
+    SCOPED_TRACE(c.line.substr(0, 120));
+    client.send_raw(c.line + "\n");
+    json reply = raw_reply(client);
+    EXPECT_EQ(reply["jsonrpc"], "2.0");
+    EXPECT_EQ(reply["id"], c.id);
+    if (c.code == 0) {
+      EXPECT_TRUE(reply.contains("result")) << reply.dump();
+    } else {
+      EXPECT_EQ(reply["error"]["code"], c.code) << reply.dump();
+      const auto message = reply["error"]["message"].get<std::string>();
+      if (!c.message.empty()) EXPECT_EQ(message, c.message);
+      // Whatever the request held, the message echoes a bounded part of it.
+      EXPECT_LE(message.size(), 320u) << message;
+    }
+    EXPECT_EQ(client.call("echo", {{"ok", 1}}), (json{{"ok", 1}}));
+  }
+  EXPECT_EQ(on_io([this] { return server_->client_count(); }), 1u);
 }
 
 TEST_F(ControlServerTest, EmptyLinesAndCarriageReturnsAreFramingOnly) {
