@@ -14,6 +14,7 @@
 
 #include "daemon/job_preparer.hpp"
 #include "daemon/job_state_machine.hpp"
+#include "daemon/journal_salvage.hpp"
 #include "daemon/rpc_error.hpp"
 #include "printer/atomic_file_set.hpp"
 #include "profiles/contained.hpp"
@@ -133,26 +134,60 @@ void Daemon::recover_jobs() {
   for (const auto& [id, dir] : JobJournal::list(jobs_dir)) {
     next_id_ = std::max(next_id_, id + 1);
     JobEntry entry;
+    std::optional<JournalDamage> damage;
+    std::optional<JournalDamage> progress_damage;
     try {
-      entry.journal = std::make_unique<JobJournal>(JobJournal::open(dir));
-      std::string warning;
-      const auto events = entry.journal->read_events(&warning);
-      if (!warning.empty()) spdlog::warn("job {}: {}", id, warning);
-      if (events.empty()) {
+      auto salvaged = JournalSalvage::open(dir);
+      if (!salvaged.warning.empty()) spdlog::warn("job {}: {}", id, salvaged.warning);
+      if (salvaged.job.last_seq == 0) {
         spdlog::warn("job {}: {} has no events; skipped", id, dir.string());
         continue;
       }
-      for (const auto& event : events) entry.job.apply(event);
+      entry.job = std::move(salvaged.job);
+      entry.journal = std::make_unique<JobJournal>(std::move(salvaged.journal));
+      damage = std::move(salvaged.events_damage);
+      progress_damage = std::move(salvaged.progress_damage);
     } catch (const std::exception& error) {
-      spdlog::error("job {}: journal damaged, left as it is: {}", id, error.what());
+      spdlog::error("job {}: the journal can neither be read nor repaired, left as it is: {}", id,
+                    error.what());
       continue;
     }
-    if (!config_.printer(entry.job.printer) && !is_final(entry.job.status)) {
-      spdlog::warn("job {}: printer {} is no longer configured", id, entry.job.printer);
-    }
     auto [it, inserted] = jobs_.emplace(id, std::move(entry));
-    if (config_.printer(it->second.job.printer)) recover_job(it->second);
+    auto& recovered = it->second;
+    // The progress record matters only to a plate that was printing: its last line.
+    if (progress_damage && !damage && recovered.job.status != JobStatus::printing) {
+      spdlog::warn("job {}: {}; not needed by a job that is {}", id, progress_damage->message(),
+                   to_string(recovered.job.status));
+      progress_damage.reset();
+    }
+    if (damage || progress_damage) {
+      fail_damaged(recovered, damage ? *damage : *progress_damage);
+      continue;
+    }
+    if (!config_.printer(recovered.job.printer) && !is_final(recovered.job.status)) {
+      spdlog::warn("job {}: printer {} is no longer configured", id, recovered.job.printer);
+    }
+    if (config_.printer(recovered.job.printer)) recover_job(recovered);
   }
+}
+
+void Daemon::fail_damaged(JobEntry& entry, const JournalDamage& damage) {
+  const std::string message = damage.message();
+  spdlog::error("job {}: {}", entry.job.id, message);
+  // Damage after the job ended costs nothing more: it stays as it ended.
+  if (is_final(entry.job.status)) return;
+  // What happened after the damage is unknown: a part may be on the bed.
+  if (config_.printer(entry.job.printer)) set_bed_clear(entry.job.printer, false);
+  record(entry, "failed", JobStatus::failed,
+         {{"message", message},
+          {"plate", entry.job.plate},
+          {"last_acked_line", entry.job.last_acked_line},
+          {"last_acked_layer", entry.job.last_acked_layer},
+          {"journal_damage",
+           {{"file", damage.file},
+            {"line", damage.line},
+            {"why", damage.why},
+            {"kept_as", damage.kept_as}}}});
 }
 
 void Daemon::recover_job(JobEntry& entry) {

@@ -21,6 +21,7 @@
 #include "daemon/daemon_config.hpp"
 #include "daemon/job.hpp"
 #include "daemon/job_journal.hpp"
+#include "daemon/journal_salvage.hpp"
 #include "daemon/printer_session.hpp"
 #include "daemon/systemd_notifier.hpp"
 
@@ -58,6 +59,8 @@ class Daemon : public PrinterSessionListener {
   // Start-up.
   void recover_jobs();
   void recover_job(JobEntry& entry);
+  // A job whose journal was damaged: failed, naming the line and the kept file.
+  void fail_damaged(JobEntry& entry, const JournalDamage& damage);
   void load_bed_state();
   void set_bed_clear(const std::string& printer, bool clear);
 

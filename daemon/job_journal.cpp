@@ -14,6 +14,7 @@
 #include <system_error>
 
 #include "daemon/utc_time.hpp"
+#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 
@@ -125,15 +126,15 @@ std::vector<Json> parse_events(const std::string& text, const fs::path& path, st
       std::string why = "not a journal event (a JSON object with a seq)";
       try {
         const Json unused = Json::parse(line);
-      } catch (const Json::parse_error& error) {
-        why = error.what();
+      } catch (const Json::exception& error) {
+        why = excerpt(error.what(), 160);
       }
-      throw std::runtime_error(fmt::format("{}:{}: {}", path.string(), line_number, why));
+      throw JournalDamaged(path, line_number, at, why);
     }
     const auto seq = event["seq"].get<std::uint64_t>();
     if (seq != events.size() + 1)
-      throw std::runtime_error(fmt::format("{}:{}: seq {} where {} was expected", path.string(),
-                                           line_number, seq, events.size() + 1));
+      throw JournalDamaged(path, line_number, at,
+                           fmt::format("seq {} where {} was expected", seq, events.size() + 1));
     events.push_back(std::move(event));
     at = end + 1;
   }
@@ -150,6 +151,13 @@ std::string progress_line(const ProgressRecord& record) {
 }
 
 }  // namespace
+
+JournalDamaged::JournalDamaged(const fs::path& file, std::size_t line, std::size_t good_bytes,
+                               const std::string& why)
+    : std::runtime_error(fmt::format("{}:{}: {}", file.string(), line, why)),
+      line_(line),
+      good_bytes_(good_bytes),
+      why_(why) {}
 
 JobJournal::JobJournal(fs::path dir, long long id) : dir_(std::move(dir)), id_(id) {}
 
@@ -358,7 +366,12 @@ void JobJournal::sync_progress() {
     fail_errno(dir_ / kProgressFile, "cannot fsync");
 }
 
-std::optional<ProgressRecord> JobJournal::read_progress() const {
+std::optional<ProgressRecord> JobJournal::read_progress(std::string* damage) const {
+  if (damage != nullptr) damage->clear();
+  const auto damaged = [&](std::string why) -> std::optional<ProgressRecord> {
+    if (damage != nullptr) *damage = std::move(why);
+    return std::nullopt;
+  };
   const fs::path path = dir_ / kProgressFile;
   int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
@@ -367,10 +380,16 @@ std::optional<ProgressRecord> JobJournal::read_progress() const {
   ssize_t count;
   do count = ::pread(fd, buffer, sizeof buffer, 0);
   while (count < 0 && errno == EINTR);
-  if (count != static_cast<ssize_t>(kProgressSize) || buffer[kProgressSize - 1] != '\n')
-    return std::nullopt;
+  // Empty: created, and the daemon died before its first write. Not damage.
+  if (count == 0) return std::nullopt;
+  if (count != static_cast<ssize_t>(kProgressSize))
+    return damaged(count < 0 ? fmt::format("cannot read it: {}", std::strerror(errno))
+                             : fmt::format("it is {}{} bytes, not {}", count,
+                                           count > static_cast<ssize_t>(kProgressSize) ? "+" : "",
+                                           kProgressSize));
+  if (buffer[kProgressSize - 1] != '\n') return damaged("its last byte is not a line end");
   const Json json = Json::parse(std::string_view(buffer, kProgressSize), nullptr, false);
-  if (json.is_discarded() || !json.is_object()) return std::nullopt;
+  if (json.is_discarded() || !json.is_object()) return damaged("it is not a JSON object");
   const auto integer = [&](const char* key) {
     return json.contains(key) && json[key].is_number_integer();
   };
@@ -378,7 +397,7 @@ std::optional<ProgressRecord> JobJournal::read_progress() const {
     return json.contains(key) && json[key].is_number_unsigned();
   };
   if (!integer("plate") || !count_field("line") || !integer("layer") || !count_field("acked"))
-    return std::nullopt;
+    return damaged("it lacks plate, line, layer or acked");
   ProgressRecord record;
   record.plate = json["plate"].get<int>();
   record.line = json["line"].get<std::uint64_t>();

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,22 @@ struct ProgressRecord {
   std::uint64_t acked = 0;  // commands acknowledged
 };
 
+// A line of events.jsonl, before its last, that is not the next event: not JSON, not an event
+// object with a seq, or a seq out of order. The lines before it are good.
+class JournalDamaged : public std::runtime_error {
+ public:
+  JournalDamaged(const std::filesystem::path& file, std::size_t line, std::size_t good_bytes,
+                 const std::string& why);
+  std::size_t line() const { return line_; }              // 1-based
+  std::size_t good_bytes() const { return good_bytes_; }  // length of the lines before it
+  const std::string& why() const { return why_; }
+
+ private:
+  std::size_t line_;
+  std::size_t good_bytes_;
+  std::string why_;
+};
+
 class JobJournal {
  public:
   // Creates <jobs_dir>/<id as %06d>/ and input/, copies `input` (or writes `content`) to
@@ -28,7 +45,8 @@ class JobJournal {
   static JobJournal create_from_content(const std::filesystem::path& jobs_dir, long long id,
                                         const std::string& file_name, const std::string& content);
   // An existing job directory. A torn last line of events.jsonl (see read_events) is cut off
-  // here, so that the next append starts a line of its own; `warning` says so.
+  // here, so that the next append starts a line of its own; `warning` says so. Damage before
+  // the last line throws JournalDamaged (JournalSalvage repairs it).
   static JobJournal open(const std::filesystem::path& job_dir, std::string* warning = nullptr);
 
   // Every job directory under jobs_dir with its id, in id order (names that are not ids skipped).
@@ -44,11 +62,13 @@ class JobJournal {
   // killed daemon; a power cut keeps the last synced one). sync_progress() fsyncs it.
   void write_progress(const ProgressRecord& record);
   void sync_progress();
-  std::optional<ProgressRecord> read_progress() const;
+  // nullopt when there is none yet; when the file holds something that is not a record,
+  // nullopt and `damage` says what is wrong with it.
+  std::optional<ProgressRecord> read_progress(std::string* damage = nullptr) const;
 
   // Every event in order. A last line without its "\n" (torn by a crash) or that does not parse
   // is skipped and reported in `warning` ("events.jsonl: line 12 is incomplete, ignored"); an
-  // unparseable line in the middle throws std::runtime_error naming the file and line.
+  // unparseable line in the middle throws JournalDamaged naming the file and line.
   std::vector<nlohmann::json> read_events(std::string* warning = nullptr) const;
 
   const std::filesystem::path& dir() const { return dir_; }

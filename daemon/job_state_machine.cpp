@@ -8,7 +8,8 @@ bool JobStateMachine::allowed(JobStatus from, JobStatus to) {
   using S = JobStatus;
   switch (from) {
     case S::queued:
-      return to == S::preparing || to == S::cancelled;
+      // failed: a journal found damaged at start-up before the job was prepared.
+      return to == S::preparing || to == S::cancelled || to == S::failed;
     case S::preparing:
       return to == S::ready || to == S::failed || to == S::cancelled || to == S::queued;
     case S::ready:

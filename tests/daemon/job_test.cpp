@@ -122,7 +122,7 @@ TEST(JobStateMachine, FullMatrix) {
   // Rows: from; columns: to, in kAllStatuses order
   // (queued preparing ready printing paused awaiting done cancelled failed interrupted).
   const std::vector<std::string> expected{
-      "0100000100",  // queued
+      "0100000110",  // queued (failed: a journal damaged before it was prepared)
       "1010000110",  // preparing
       "0001010110",  // ready
       "0001111111",  // printing

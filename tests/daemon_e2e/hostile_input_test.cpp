@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "tests/daemon_e2e/daemon_fixture.hpp"
 #include "tests/daemon_e2e/e2e_support.hpp"
 
@@ -135,6 +138,103 @@ TEST(DaemonHostileInput, EveryEdgeLineGetsAnErrorWhileThePrintGoesOnToTheEnd) {
   auto reply = raw->read_raw_line(std::chrono::seconds(5));
   ASSERT_TRUE(reply);
   EXPECT_EQ(json::parse(*reply)["result"]["pid"], pid);
+}
+
+std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
+}
+
+std::filesystem::path job_dir(const DaemonFixture& daemon, long long id) {
+  char name[16];
+  std::snprintf(name, sizeof name, "%06lld", id);
+  return daemon.state() / "jobs" / name;
+}
+
+// Replaces line `number` (1-based) of events.jsonl; returns the whole damaged text.
+std::string damage_line(const std::filesystem::path& events, std::size_t number,
+                        const std::function<std::string(std::string)>& change) {
+  std::istringstream in(read_bytes(events));
+  std::string text;
+  std::size_t at = 0;
+  for (std::string line; std::getline(in, line);)
+    text += (++at == number ? change(line) : line) + "\n";
+  write_bytes(events, text);
+  return text;
+}
+
+// Three jobs damaged while zipfabd was down (killed in the middle of a print): a line that is
+// not JSON, a seq that jumps, a progress record of the wrong size. Each is failed naming the
+// damage, its damaged file kept byte for byte; the undamaged job recovers and prints.
+TEST(DaemonHostileInput, DamagedJournalsFailTheirJobsAndTheOthersRecover) {
+  DaemonFixture daemon("damaged-journals", DaemonFixture::default_printer(0.05));
+  daemon.start();
+  const long long printing = submit(daemon, kArc + " --printer sim1");
+  const long long intact = submit(daemon, kArc + " --printer sim1");
+  const long long not_json = submit(daemon, kArc + " --printer sim1");
+  const long long seq_jump = submit(daemon, kArc + " --printer sim1");
+  for (long long id : {intact, not_json, seq_jump}) daemon.wait_status(id, "ready");
+  daemon.wait_job(printing, [](const json& j) {
+    return j["status"] == "printing" && j["progress"]["last_acked_layer"].get<int>() >= 1;
+  });
+  daemon.kill9();
+  daemon.kill_simulators();
+
+  const std::string short_progress = "{\"plate\":1,\"line\":4";
+  write_bytes(job_dir(daemon, printing) / "progress", short_progress);
+  const std::string not_json_text = damage_line(
+      job_dir(daemon, not_json) / "events.jsonl", 2,
+      [](std::string line) { return line.substr(0, 20) + std::string("\0\0\0\0", 4) + "garbage"; });
+  const std::string seq_jump_text = damage_line(
+      job_dir(daemon, seq_jump) / "events.jsonl", 3,
+      [](std::string line) { return line.replace(line.find("\"seq\":3"), 7, "\"seq\":30"); });
+
+  daemon.start();
+  const auto failed = [&](long long id) { return daemon.wait_status(id, "failed"); };
+  const auto printing_job = failed(printing);
+  EXPECT_EQ(printing_job["message"],
+            "journal damaged: the progress record (it is 19 bytes, not 128); the damaged file is "
+            "kept as progress.damaged");
+  EXPECT_EQ(read_bytes(job_dir(daemon, printing) / "progress.damaged"), short_progress);
+
+  const auto not_json_job = failed(not_json);
+  const auto message = not_json_job["message"].get<std::string>();
+  EXPECT_TRUE(message.starts_with("journal damaged at line 2 of events.jsonl (")) << message;
+  EXPECT_TRUE(message.ends_with("; the damaged file is kept as events.jsonl.damaged")) << message;
+  EXPECT_EQ(read_bytes(job_dir(daemon, not_json) / "events.jsonl.damaged"), not_json_text);
+
+  const auto seq_job = failed(seq_jump);
+  EXPECT_EQ(seq_job["message"],
+            "journal damaged at line 3 of events.jsonl (seq 30 where 3 was expected); the damaged "
+            "file is kept as events.jsonl.damaged");
+  EXPECT_EQ(read_bytes(job_dir(daemon, seq_jump) / "events.jsonl.damaged"), seq_jump_text);
+  // The failed event is journalled after the good part, with the damage as data.
+  const auto events = daemon.journal(seq_jump);
+  ASSERT_EQ(events.size(), 3u);
+  EXPECT_EQ(events[2]["seq"], 3);
+  EXPECT_EQ(events[2]["event"], "failed");
+  EXPECT_EQ(events[2]["journal_damage"]["line"], 3);
+
+  // The intact job recovers: a part may be on the bed, so it waits for the bed first.
+  daemon.wait_status(intact, "awaiting-bed-clear");
+  ASSERT_EQ(daemon.cli("resume " + std::to_string(intact) + " --yes").exit_code, 0);
+  const auto done = daemon.wait_status(intact, "done", std::chrono::seconds(300));
+  EXPECT_EQ(done["progress"]["commands_acked"],
+            file_commands(plate_gcode(daemon, intact, 1)).size());
+
+  // A second restart finds nothing new to repair.
+  EXPECT_EQ(daemon.stop(), 0);
+  daemon.start();
+  for (long long id : {printing, not_json, seq_jump})
+    EXPECT_EQ(daemon.call("job.get", {{"job", id}})["status"], "failed");
+  EXPECT_EQ(daemon.call("job.get", {{"job", intact}})["status"], "done");
+  EXPECT_FALSE(std::filesystem::exists(job_dir(daemon, seq_jump) / "events.jsonl.damaged.2"));
 }
 
 }  // namespace
