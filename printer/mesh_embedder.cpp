@@ -90,6 +90,8 @@ std::optional<Span> number_span(const std::string& line, char letter) {
     while (j < end && (is_digit(line[j]) || line[j] == '.' || line[j] == '-' || line[j] == '+'))
       ++j;
     if (j > i + 1) return Span{i + 1, j};
+    // A bare flag ("G1 X5 E"), which the reader takes as 0: the number goes right after it.
+    if (j == end || is_space(line[j])) return Span{j, j};
   }
   return std::nullopt;
 }

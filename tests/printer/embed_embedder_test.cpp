@@ -2,6 +2,7 @@
 // arithmetic in both E modes, the gap, the pause placement, and every refusal.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "printer/firmware_pause.hpp"
@@ -239,6 +240,18 @@ TEST(EmbedEmbedder, AbsoluteEShiftsTheBondingLayerThenReBases) {
   EXPECT_EQ(report.lines_inserted, 3U);
   EXPECT_EQ(report.bonding_first_line, 15U);
   EXPECT_EQ(report.bonding_last_line, 21U);
+}
+
+// Found by fuzz_mesh_embedder: an E flag without a number ("G1 E", which the reader takes as E0)
+// in the bonding layer had no number to replace, and the embedder threw a logic_error.
+TEST(EmbedEmbedder, BareEFlagInTheBondingLayerGetsItsNumber) {
+  std::string text = cura_absolute;
+  const std::string retraction = "G1 F2100 E3\n";
+  text.replace(text.find(retraction), retraction.size(), "G1 F2100 E\n");
+  const auto result = embed(text, options_after(0, true));
+  const auto& lines = result.lines;
+  // E0 shifted by the 1.2 mm the bonding layer added before it.
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "G1 F2100 E1.2"), lines.end()) << joined(lines);
 }
 
 TEST(EmbedEmbedder, PauseComesBeforeCurasLayerChangeZMove) {
