@@ -7,7 +7,9 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "daemon/job_state_machine.hpp"
@@ -76,9 +78,27 @@ Json time_or_null(double unix_s) {
   return unix_s > 0 ? Json(format_utc_time(unix_s)) : Json(nullptr);
 }
 
+// A journal value as T. A whole number must be one within T's range: a damaged or hand-edited
+// value (1e300, -1 for a count) must not reach a conversion whose result is undefined.
+template <typename T>
+T value_as(const Json& item, const char* key) {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    const bool fits = item.is_number_unsigned()  ? std::in_range<T>(item.get<std::uint64_t>())
+                      : item.is_number_integer() ? std::in_range<T>(item.get<std::int64_t>())
+                                                 : false;
+    if (!fits)
+      throw std::domain_error(
+          fmt::format("{}: {} is not a whole number from {} to {}", key,
+                      excerpt(item.dump(-1, ' ', false, Json::error_handler_t::replace)),
+                      std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+  }
+  return item.get<T>();
+}
+
 template <typename T>
 void take(const Json& event, const char* key, T& into) {
-  if (auto item = event.find(key); item != event.end() && !item->is_null()) into = item->get<T>();
+  if (auto item = event.find(key); item != event.end() && !item->is_null())
+    into = value_as<T>(*item, key);
 }
 
 void apply_event(Job& job, const Json& event) {
@@ -248,6 +268,8 @@ void apply_event(Job& job, const Json& event) {
     job.last_seq = std::max(job.last_seq, seq);
   } catch (const Json::exception& error) {
     throw fail(error.what());
+  } catch (const std::domain_error& error) {
+    throw fail(error.what());
   }
 }
 
@@ -314,13 +336,13 @@ Json PlateInfo::to_json() const {
 
 PlateInfo PlateInfo::from_json(const Json& json) {
   PlateInfo plate;
-  plate.number = json.at("number").get<int>();
+  plate.number = value_as<int>(json.at("number"), "number");
   plate.gcode = json.at("gcode").get<std::string>();
   take(json, "manifest", plate.manifest);
   take(json, "layers", plate.layers);
   take(json, "commands", plate.commands);
   if (auto item = json.find("mesh_pause_after_layer"); item != json.end() && !item->is_null())
-    plate.mesh_pause_after_layer = item->get<int>();
+    plate.mesh_pause_after_layer = value_as<int>(*item, "mesh_pause_after_layer");
   take(json, "estimated_time_s", plate.estimated_time_s);
   take(json, "filament_g", plate.filament_g);
   return plate;

@@ -492,3 +492,26 @@ TEST(JobApply, MalformedEnvelopeIsNamedNotCrashed) {
                  "job 3: journal event 0 (started): queued → printing is not a job transition");
   }
 }
+
+// Found by fuzz_journal: a number out of the field's range (a plate of 1e300) reached a float to
+// int conversion whose result is undefined. Now it is a refused event, naming the key.
+TEST(JobApply, NumbersOutOfTheirFieldsRangeAreRefusedNamingTheKey) {
+  const auto submitted =
+      Json{{"seq", 1u},        {"job", 3},        {"event", "submitted"}, {"state", "queued"},
+           {"printer", "mk4"}, {"kind", "gcode"}, {"input", "a.gcode"}};
+  for (const Json& bad :
+       {Json(1e300), Json(-1e300), Json(2.5), Json(4294967296LL), Json(18446744073709551615ull)}) {
+    Job job;
+    job.apply(submitted);
+    const Json event = {{"seq", 2u}, {"event", "layer"}, {"state", "queued"}, {"plate", bad}};
+    try {
+      job.apply(event);
+      ADD_FAILURE() << "accepted plate " << bad.dump();
+    } catch (const std::runtime_error& error) {
+      EXPECT_NE(std::string(error.what()).find("plate: " + bad.dump() + " is not a whole number"),
+                std::string::npos)
+          << error.what();
+    }
+    EXPECT_EQ(job.last_seq, 1u) << "a refused event leaves the job as it was";
+  }
+}
