@@ -102,9 +102,12 @@ SimStats print_and_compare(SimOptions o) {
     executed.push_back(e.command);
   }
   EXPECT_EQ(executed, expected);
-  const auto& last = sim.executed().back();
-  EXPECT_DOUBLE_EQ(last.z, 10);
-  EXPECT_NEAR(last.e_total, 5 * 60 * 0.07, 1e-6);
+  const auto ran = sim.executed();  // a copy: back() of the temporary would dangle
+  EXPECT_FALSE(ran.empty());
+  if (!ran.empty()) {
+    EXPECT_DOUBLE_EQ(ran.back().z, 10);
+    EXPECT_NEAR(ran.back().e_total, 5 * 60 * 0.07, 1e-6);
+  }
   EXPECT_EQ(sim.stats().rx_overflows, 0);
   std::filesystem::remove_all(dir);
   return sim.stats();
