@@ -14,6 +14,23 @@ if(ZIPFAB_WERROR)
   add_compile_options(-Werror)
 endif()
 
+# A sanitizer build (CI runs every test under it): -DZIPFAB_SANITIZE=address,undefined.
+set(ZIPFAB_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined")
+if(ZIPFAB_SANITIZE)
+  add_compile_options(-fsanitize=${ZIPFAB_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${ZIPFAB_SANITIZE})
+endif()
+# The libFuzzer targets under tests/fuzz/ (clang only): every library gets coverage
+# instrumentation, and each target links libFuzzer's main.
+option(ZIPFAB_FUZZ "Build the libFuzzer targets (tests/fuzz/, needs clang)" OFF)
+if(ZIPFAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "ZIPFAB_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)

@@ -41,3 +41,8 @@ if(TARGET zipfab_integration_tests)
     add_dependencies(zipfab_integration_tests zipfab-sim)
   endif()
 endif()
+
+# libFuzzer targets (clang, -DZIPFAB_FUZZ=ON): tests/fuzz/.
+if(ZIPFAB_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -13,6 +13,16 @@
 #include "profiles/settings.hpp"
 #include "tests/link/streamer_test_support.hpp"
 
+// clang names AddressSanitizer with __has_feature, gcc with __SANITIZE_ADDRESS__.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ZIPFAB_HAS_ASAN 1
+#endif
+#endif
+#ifndef ZIPFAB_HAS_ASAN
+#define ZIPFAB_HAS_ASAN 0
+#endif
+
 namespace zipfab::test {
 namespace {
 
@@ -89,8 +99,14 @@ TEST(GcodeSource, ReadsA200MegabyteFileInConstantMemory) {
   EXPECT_GE(scan.bytes, 200ull * 1024 * 1024);
   EXPECT_EQ(count, scan.commands);
   EXPECT_GT(scan.layers, 4000);
-  // The whole file is 200 MiB; reading it may not grow the peak by more than a few MiB.
+  // The whole file is 200 MiB; reading it may not grow the peak by more than a few MiB. Under
+  // AddressSanitizer freed blocks wait in its quarantine (256 MiB), so the peak says nothing.
+#if !defined(__SANITIZE_ADDRESS__) && !ZIPFAB_HAS_ASAN
   EXPECT_LT(after - before, 16 * 1024) << "peak RSS grew by " << (after - before) << " KiB";
+#else
+  (void)before;
+  (void)after;
+#endif
   std::filesystem::remove(path);
 }
 
