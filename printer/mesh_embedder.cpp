@@ -196,6 +196,26 @@ struct Analysis {
   std::optional<std::size_t> mesh_pause_line;  // a zipfab mesh pause already in the file
 };
 
+// The numbers the embedder rewrites are held in fixed steps (to_scaled): refuse, naming the
+// line, any that no print can mean. 10 km is beyond any spool and far inside what steps hold.
+constexpr double kMaxCoordinateMm = 1e7;
+
+void check_range(const GcodeReader& reader, std::size_t n) {
+  const auto refuse = [&](std::string_view what, double value) {
+    throw InputError(fmt::format("line {}: {} {} is beyond any print (at most {:g} mm)", n, what,
+                                 value, kMaxCoordinateMm));
+  };
+  const GcodeCommand& command = reader.command();
+  for (const char letter : {'X', 'Y', 'Z', 'E'}) {
+    if (command.has(letter) && !(std::fabs(command.get(letter)) <= kMaxCoordinateMm))
+      refuse(std::string(1, letter), command.get(letter));
+  }
+  const auto at = reader.position();
+  for (const double value : {at.x, at.y, at.z})
+    if (!(std::fabs(value) <= kMaxCoordinateMm)) refuse("the position", value);
+  if (!(std::fabs(reader.e()) <= kMaxCoordinateMm)) refuse("E in total", reader.e());
+}
+
 template <class ForEachLine>
 Analysis analyse(ForEachLine&& for_each_line, const SlicerConventions& conventions) {
   Analysis analysis;
@@ -207,6 +227,7 @@ Analysis analyse(ForEachLine&& for_each_line, const SlicerConventions& conventio
     check_text(raw, n);
     const std::size_t host_lines = reader.host_lines().size();
     const GcodeMove* move = reader.read_line(raw);
+    check_range(reader, n);
     const std::string& name = reader.command().name;
     if (name == "G20")
       throw InputError(fmt::format("line {}: inch units (G20) are not supported", n));
@@ -222,7 +243,13 @@ Analysis analyse(ForEachLine&& for_each_line, const SlicerConventions& conventio
     const std::string& comment = reader.comment();
     if (layer != nullptr && comment.starts_with("Z:") && !layer->z_comment) {
       double z = 0;
-      if (parse_real(std::string_view(comment).substr(2), z)) layer->z_comment = z;
+      if (parse_real(std::string_view(comment).substr(2), z)) {
+        if (!(std::fabs(z) <= kMaxCoordinateMm)) {
+          throw InputError(fmt::format("line {}: ;Z:{} is beyond any print (at most {:g} mm)", n, z,
+                                       kMaxCoordinateMm));
+        }
+        layer->z_comment = z;
+      }
     }
     if (reader.host_lines().size() > host_lines) {
       const std::string& text = reader.host_lines().back().text;

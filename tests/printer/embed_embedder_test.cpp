@@ -254,6 +254,22 @@ TEST(EmbedEmbedder, BareEFlagInTheBondingLayerGetsItsNumber) {
   EXPECT_NE(std::find(lines.begin(), lines.end(), "G1 F2100 E1.2"), lines.end()) << joined(lines);
 }
 
+// Found by fuzz_mesh_embedder: an E of 2e10 mm ("X1E22222222021") reached the fixed-step
+// conversion, which threw std::invalid_argument (exit 1, no line named). Numbers no print can
+// mean are refused naming the line.
+TEST(EmbedEmbedder, NumbersBeyondAnyPrintAreRefusedNamingTheLine) {
+  const std::string line = "G1 X0 Y0 E4\n";
+  for (const auto& [bad, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"G1 X1E22222222021\n", "line 17: E 22222222021 is beyond any print (at most 1e+07 mm)"},
+           {"G1 X-20000000 Y0 E4\n", "line 17: X -20000000 is beyond any print (at most 1e+07 mm)"},
+           {";Z:99999999\nG1 X0 Y0 E4\n",
+            "line 17: ;Z:99999999 is beyond any print (at most 1e+07 mm)"}}) {
+    std::string text = cura_absolute;
+    text.replace(text.find(line), line.size(), bad);
+    EXPECT_EQ(error_of(text, options_after(0, true)), expected) << bad;
+  }
+}
+
 TEST(EmbedEmbedder, PauseComesBeforeCurasLayerChangeZMove) {
   // Read the output back: at the pause the nozzle is still at the chosen layer's Z, and no
   // extrusion of that layer follows it.
