@@ -7,6 +7,7 @@
 #include <cstdlib>
 
 #include "profiles/closest_name.hpp"
+#include "profiles/excerpt.hpp"
 #include "profiles/settings_table.hpp"
 
 namespace zipfab::profiles {
@@ -55,15 +56,25 @@ void ProfileLoader::apply_file(Settings& settings, const fs::path& file, Setting
                                     root.Mark().line + 1));
   for (const auto& item : root) {
     const std::string where = fmt::format("{}:{}", name, item.first.Mark().line + 1);
-    const auto key = item.first.as<std::string>();
+    // A YAML key may be a list or a mapping ("? [a, b]: 1"); a setting's name is plain text.
+    if (!item.first.IsScalar())
+      throw SettingsError(
+          fmt::format("{}: a key must be a setting's name, not a list or a map", where));
+    const std::string& key = item.first.Scalar();
     const SettingDef* def = find_setting(key);
     if (def == nullptr)
-      throw SettingsError(fmt::format("{}: unknown key `{}`{}", where, key, suggestion(key)));
+      throw SettingsError(
+          fmt::format("{}: unknown key `{}`{}", where, excerpt(key), suggestion(key)));
     if (def->group != group && def->group != SettingGroup::slicing)
       throw SettingsError(
           fmt::format("{}: `{}` is a {} setting; it does not belong in a {} profile", where, key,
                       to_string(def->group), to_string(group)));
-    settings.set_from_node(key, item.second, where);
+    try {
+      settings.set_from_node(key, item.second, where);
+    } catch (const YAML::Exception& error) {
+      // The value's own checks name what they expect; this is the net under them.
+      throw SettingsError(fmt::format("{}: `{}`: {}", where, key, error.msg));
+    }
   }
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include "profiles/excerpt.hpp"
 #include "profiles/input_error.hpp"
 
 namespace zipfab::profiles {
@@ -60,7 +61,8 @@ RegionRules RegionRules::from_yaml(const YAML::Node& node, const std::string& wh
     RegionRule rule;
     bool has_region = false;
     for (const auto& field : item) {
-      const auto key = field.first.as<std::string>();
+      if (!field.first.IsScalar()) fail(where, field.first, "a rule field must be a name");
+      const std::string& key = field.first.Scalar();
       const auto& value = field.second;
       if (key == "region") {
         auto name = scalar_as<std::string>(value, where, "region", "a region name");
@@ -87,12 +89,13 @@ RegionRules RegionRules::from_yaml(const YAML::Node& node, const std::string& wh
         if (!value.IsMap())
           fail(where, value, "`flow` must map feature types to a multiplier or `bond`");
         for (const auto& flow : value) {
-          auto feature_name = flow.first.as<std::string>();
+          if (!flow.first.IsScalar()) fail(where, flow.first, "a feature type must be a name");
+          const std::string& feature_name = flow.first.Scalar();
           auto feature = feature_from_string(feature_name);
           if (!feature)
             fail(where, flow.first,
                  fmt::format("unknown feature type `{}` (outer_wall, inner_wall, skin, infill)",
-                             feature_name));
+                             excerpt(feature_name)));
           FlowValue flow_value;
           if (flow.second.IsScalar() && flow.second.Scalar() == "bond") {
             flow_value.bond = true;
@@ -108,7 +111,7 @@ RegionRules RegionRules::from_yaml(const YAML::Node& node, const std::string& wh
         fail(where, field.first,
              fmt::format(
                  "unknown rule field `{}` (region, layer, wall_count, infill, skin, extrude, flow)",
-                 key));
+                 excerpt(key)));
       }
     }
     if (!has_region) fail(where, item, "a rule needs a `region`");

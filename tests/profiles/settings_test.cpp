@@ -187,6 +187,26 @@ TEST(ProfileLoader, EveryShippedProfileLoads) {
                    2.85);
 }
 
+// Found by fuzz_profile_yaml: a key that is a YAML list or map ("? [a, b]: 1") threw yaml-cpp's
+// bad conversion out of the loader instead of a located error.
+TEST(ProfileLoader, AKeyThatIsNotANameIsALocatedError) {
+  auto settings = Settings::defaults();
+  for (const std::string& text : {std::string("bed_width: 200\n? [a, b]\n: 1\n"),
+                                  std::string("bed_width: 200\n{x: 1}: 2\n")}) {
+    auto file = write_temp("complex-key.yaml", text);
+    const auto message =
+        error_of([&] { ProfileLoader::apply_file(settings, file, SettingGroup::printer); });
+    EXPECT_NE(message.find("complex-key.yaml:2: a key must be a setting's name, not a list or a "
+                           "map"),
+              std::string::npos)
+        << message;
+  }
+  auto rules = write_temp("complex-rule.yaml", "region_rules:\n  - region: upper\n    [x]: 1\n");
+  const auto message =
+      error_of([&] { ProfileLoader::apply_file(settings, rules, SettingGroup::mesh); });
+  EXPECT_NE(message.find("a rule field must be a name"), std::string::npos) << message;
+}
+
 TEST(ProfileLoader, ErrorsNameFileLineAndKey) {
   auto settings = Settings::defaults();
   auto unknown = write_temp("unknown.yaml", "bed_width: 200\nlayer_hieght: 0.2\n");
