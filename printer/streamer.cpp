@@ -14,6 +14,10 @@ namespace zipfab::printer {
 
 namespace {
 
+// Answered probes in a row, acknowledging only each other, before the lines in flight are taken
+// as acknowledged (Streamer::resync_lost_oks).
+constexpr int kLostOkProbeRounds = 3;
+
 using Clock = std::chrono::steady_clock;
 
 Clock::duration seconds(double s) {
@@ -581,6 +585,7 @@ void Streamer::ack_front() {
   InFlight entry = std::move(inflight_.front());
   inflight_.pop_front();
   inflight_bytes_ -= std::min(inflight_bytes_, entry.bytes);
+  if (!entry.m105) probe_rounds_ = 0;
   if (entry.n && *entry.n == repeat_line_) repeats_ = 0;  // the troublesome line got through
   if (!entry.source) return;
   std::uint64_t acked = 0;
@@ -624,6 +629,7 @@ void Streamer::handle_ok(const PrinterReply& reply) {
     return;
   }
   if (reply.ok_line) {
+    bare_oks_ = 0;
     bool matched = std::any_of(inflight_.begin(), inflight_.end(),
                                [&](const InFlight& f) { return f.n && *f.n == *reply.ok_line; });
     ack_through_number(*reply.ok_line);
@@ -661,9 +667,49 @@ void Streamer::handle_ok(const PrinterReply& reply) {
       return;
     }
   }
-  // With ADVANCED_OK every numbered line's ok names it: a bare ok is for an unnumbered one.
-  if (firmware_.advanced_ok && inflight_.front().n) return;
+  // With ADVANCED_OK every numbered line's ok names it: a bare ok is for the oldest unnumbered
+  // line, and the firmware works in order, so it covers the numbered lines before that one.
+  if (firmware_.advanced_ok && inflight_.front().n) {
+    auto it = std::find_if(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
+    if (it != inflight_.end()) {
+      auto count = static_cast<std::size_t>(it - inflight_.begin()) + 1;
+      for (std::size_t i = 0; i < count; ++i) ack_front();
+      return;
+    }
+    if (!bare_ok_means_plain_oks()) return;
+  }
   ack_front();
+}
+
+void Streamer::resync_lost_oks() {
+  // Each probe was answered, yet only probes were acknowledged: the printer is idle and has
+  // everything it ever took. Every line is numbered, so taking the lines in flight as
+  // acknowledged is safe: a line it lacks, it asks for again when the next one arrives.
+  const std::string lines =
+      inflight_.front().n && inflight_.back().n
+          ? fmt::format("lines {} to {}", *inflight_.front().n, *inflight_.back().n)
+          : "the lines in flight";
+  message("the printer answers, but the oks of " + lines +
+          " never came (lost, or they carry no line number): taken as acknowledged");
+  while (!inflight_.empty()) ack_front();
+  queued_known_ = 0;
+  probe_rounds_ = 0;
+}
+
+bool Streamer::bare_ok_means_plain_oks() {
+  // Three oks in a row that no line in flight can own: the firmware has stopped naming its
+  // lines (a reset into other settings, a firmware bug). Waiting for names that never come
+  // would probe the printer for ever, so its oks are taken as plain ones from here, oldest line
+  // first, one line in flight at a time, as for a firmware without ADVANCED_OK.
+  if (++bare_oks_ < 3) return false;
+  firmware_.advanced_ok = false;
+  credit_mode_ = false;
+  message(
+      "the printer's oks stopped naming their lines (ADVANCED_OK): each ok now acknowledges the "
+      "oldest line, and one line is sent at a time");
+  for (int earlier = 0; earlier < bare_oks_ - 1 && !inflight_.empty(); ++earlier) ack_front();
+  bare_oks_ = 0;
+  return !inflight_.empty();
 }
 
 void Streamer::handle_resend(std::int64_t line) {
@@ -772,8 +818,11 @@ void Streamer::check_timers(Clock::time_point now) {
                    : long_running   ? options_.long_command_timeout_s
                                     : options_.reply_timeout_s;
     if (now - last_heard_ >= seconds(limit)) {
-      if (probes_sent_ < options_.probe_attempts) {
+      if (probes_sent_ == 0 && probe_rounds_ >= kLostOkProbeRounds) {
+        resync_lost_oks();
+      } else if (probes_sent_ < options_.probe_attempts) {
         ++probes_sent_;
+        ++probe_rounds_;
         {
           std::lock_guard lock(mutex_);
           ++job_.timeouts;

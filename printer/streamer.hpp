@@ -203,6 +203,12 @@ class Streamer {
   void handle_line(const std::string& line);
   void handle_ok(const PrinterReply& reply);
   void handle_resend(std::int64_t line);
+  // Under ADVANCED_OK, a bare ok for a numbered line: true once the firmware has evidently
+  // stopped naming its lines (the window falls back to plain oks and ping-pong).
+  bool bare_ok_means_plain_oks();
+  // Answered probes that acknowledge only each other: the oks of the lines before them were
+  // lost; every line in flight is taken as acknowledged.
+  void resync_lost_oks();
   void handle_error(const PrinterReply& reply);
   void handle_action(const PrinterReply& reply);
   void check_timers(Clock::time_point now);
@@ -258,7 +264,8 @@ class Streamer {
   int free_slots_ = -1;      // B of the last ok; -1 before the first
   int max_free_slots_ = -1;  // largest B seen: the queue holds that + 1 when idle
   std::size_t queued_known_ =
-      0;  // oldest lines in flight known to sit in the queue, not the RX ring
+      0;              // oldest lines in flight known to sit in the queue, not the RX ring
+  int bare_oks_ = 0;  // oks without N in a row under ADVANCED_OK, no unnumbered line in flight
   std::deque<HistoryEntry> history_;
   std::deque<std::string> queue_;  // host commands waiting to be sent
   std::int64_t resend_next_ = 1;   // re-send cursor: [resend_next_, resend_end_]
@@ -274,6 +281,7 @@ class Streamer {
 
   Clock::time_point last_heard_{};
   int probes_sent_ = 0;
+  int probe_rounds_ = 0;  // probes sent since a line other than an M105 was acknowledged
   bool stalled_ = false;
   bool firmware_waits_user_ = false;
   bool prompt_open_ = false;  // //action:prompt_begin ... prompt_end: answered with M876

@@ -22,7 +22,7 @@ int main(int argc, char** argv) {
   o.record_in_memory = false;
   CLI::App app{"zipfab-sim: a Marlin-like printer on a pseudo terminal, with fault injection"};
   bool no_ep = false, no_banner = false, no_prompts = false, no_actions = false;
-  std::int64_t reset_at = -1, disconnect_at = -1, stall_at = -1;
+  std::int64_t reset_at = -1, disconnect_at = -1, stall_at = -1, plain_oks_from = -1;
   double runaway_at = -1;
   app.add_option("--link", o.link_path, "Make a symlink PATH to the pty's slave end");
   app.add_option("--trace", o.trace_path, "Write every executed command as JSON lines to FILE");
@@ -67,6 +67,10 @@ int main(int argc, char** argv) {
   app.add_option("--disconnect-at-line", disconnect_at, "Close the pty at line N");
   app.add_option("--stall-at-line", stall_at, "Stop answering at line N ...");
   app.add_option("--stall-s", o.stall_s, "... for S seconds")->capture_default_str();
+  app.add_flag("--m105-separate-ok", o.m105_separate_ok,
+               "M105's report on a line of its own, then a plain ok (Repetier's layout)");
+  app.add_option("--plain-oks-from-line", plain_oks_from,
+                 "From line N on, oks lose N, P and B although ADVANCED_OK was offered");
   app.add_option("--thermal-runaway-at-s", runaway_at,
                  "Thermal runaway T seconds after start (then halted)");
   CLI11_PARSE(app, argc, argv);
@@ -78,6 +82,7 @@ int main(int argc, char** argv) {
   if (disconnect_at >= 0) o.disconnect_at_line = disconnect_at;
   if (stall_at >= 0) o.stall_at_line = stall_at;
   if (runaway_at >= 0) o.thermal_runaway_at_s = runaway_at;
+  if (plain_oks_from >= 0) o.plain_oks_from_line = plain_oks_from;
 
   try {
     zipfab::printer::sim::SimPrinter sim(o);

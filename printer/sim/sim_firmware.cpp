@@ -535,7 +535,9 @@ void SimFirmware::ok_to_send(const Command& c, double now_s) {
     return;
   }
   std::string ok = "ok";
-  if (opt_.advanced_ok) {
+  const bool plain =
+      opt_.plain_oks_from_line && c.line_number && *c.line_number >= *opt_.plain_oks_from_line;
+  if (opt_.advanced_ok && !plain) {
     if (!c.buffer.empty() && c.buffer.front() == 'N') {
       ok += " N";
       for (std::size_t i = 1;
@@ -690,7 +692,11 @@ bool SimFirmware::begin(Command& c, double now_s) {
       case 105: {
         trace(c, now_s);
         c.phase = Phase::finish;
-        if (opt_.drop_ok_rate > 0 && uniform() < opt_.drop_ok_rate) {
+        if (opt_.m105_separate_ok) {
+          // Repetier's layout: the report on a line of its own, then an ok like any other.
+          print(heater_states(now_s));
+          ok_to_send(c, now_s);
+        } else if (opt_.drop_ok_rate > 0 && uniform() < opt_.drop_ok_rate) {
           ++stats_.dropped_oks;
           event("dropped_ok", c.line_number, 0, now_s);
         } else {

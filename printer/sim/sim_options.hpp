@@ -42,6 +42,12 @@ struct SimOptions {
   std::optional<std::int64_t> stall_at_line;       // --stall-at-line N ...
   double stall_s = 5.0;                            // ... --stall-s S: answer nothing for S real s
   std::optional<double> thermal_runaway_at_s;      // --thermal-runaway-at-s T: real s after start
+  // --plain-oks-from-line N: from line N on, oks lose "N P B" although ADVANCED_OK was offered
+  // (a firmware that stops naming its lines).
+  std::optional<std::int64_t> plain_oks_from_line;
+  // --m105-separate-ok: M105's report on a line of its own, then a plain ok (Repetier's layout),
+  // so that its ok does not show which line it acknowledges.
+  bool m105_separate_ok = false;
 
   // ---- outputs ------------------------------------------------------------------------------
   std::string link_path;         // --link PATH: symlink to the pty's slave end ("" = none)

@@ -199,6 +199,74 @@ TEST_P(StreamerFaultTest, ThermalRunawayFailsWithLastAcknowledgedLine) {
   EXPECT_EQ(run.job.last_acked_command, expected.text);
 }
 
+// Found by fuzz_streamer_replies: a firmware that offered ADVANCED_OK and then sent plain oks
+// had every ok ignored, and every probe answered: the streamer probed for ever. Now three oks
+// that no line in flight can own switch it to plain oks and one line at a time.
+TEST(StreamerPlainOks, AFirmwareThatStopsNamingItsLinesFinishesThePrintInPingPong) {
+  GcodeShape shape;
+  shape.commands = 1500;
+  auto file = make_gcode(test_dir("plain-oks") / "part.gcode", shape);
+  printer::sim::SimOptions sim;
+  sim.advanced_ok = true;
+  sim.baud = 0;
+  sim.plain_oks_from_line = 600;
+  auto settings = profiles::Settings::defaults();
+  auto options = fast_options(settings);
+  options.window = printer::WindowMode::automatic;
+  RecordingObserver observer;
+  auto run = stream_to_sim(sim, settings, options, file, &observer);
+  EXPECT_EQ(run.job.state, JobState::done) << run.job.message;
+  EXPECT_FALSE(run.credit) << "the window fell back to ping-pong";
+  const auto messages = observer.messages();
+  EXPECT_EQ(std::count_if(messages.begin(), messages.end(),
+                          [](const std::string& m) {
+                            return m.find("oks stopped naming their lines") != std::string::npos;
+                          }),
+            1);
+  EXPECT_EQ(run.job.commands_acked, file.commands.size());
+  auto executed = numbered_file_commands(run.trace);
+  ASSERT_EQ(executed.size(), file.commands.size());
+  for (std::size_t i = 0; i < executed.size(); ++i)
+    ASSERT_EQ(executed[i].command, file.commands[i].text) << i;
+}
+
+// Found by fuzz_streamer_replies: with oks lost and a firmware whose M105 ok carries no
+// temperatures (Repetier's layout), each probe's ok acknowledged the one before it and the file
+// never went on. Three such rounds and the lines in flight are taken as acknowledged: the line
+// numbers make it safe (a line the firmware lacks, it asks for again).
+TEST(StreamerLostOks, PlainOkProbesResyncAndEveryCommandRunsOnceInOrder) {
+  for (const auto window : {printer::WindowMode::ping_pong, printer::WindowMode::credit}) {
+    SCOPED_TRACE(window == printer::WindowMode::credit ? "credit" : "ping-pong");
+    // Credit windows with plain oks stay one line behind after a lost ok, and each idle moment
+    // costs a probe until three answered rounds resync them: fewer lines keep the test short.
+    GcodeShape shape;
+    shape.commands = window == printer::WindowMode::credit ? 300 : 1500;
+    auto file = make_gcode(test_dir("lost-oks") / "part.gcode", shape);
+    printer::sim::SimOptions sim;
+    sim.baud = 0;
+    sim.m105_separate_ok = true;
+    sim.drop_ok_rate = 0.01;
+    sim.seed = 11;
+    auto settings = profiles::Settings::defaults();
+    auto options = fast_options(settings);
+    options.window = window;
+    RecordingObserver observer;
+    auto run = stream_to_sim(sim, settings, options, file, &observer);
+    EXPECT_EQ(run.job.state, JobState::done) << run.job.message;
+    EXPECT_GE(run.stats.dropped_oks, 2);
+    const auto messages = observer.messages();
+    EXPECT_GE(std::count_if(messages.begin(), messages.end(),
+                            [](const std::string& m) {
+                              return m.find("taken as acknowledged") != std::string::npos;
+                            }),
+              1);
+    auto executed = numbered_file_commands(run.trace);
+    ASSERT_EQ(executed.size(), file.commands.size());
+    for (std::size_t i = 0; i < executed.size(); ++i)
+      ASSERT_EQ(executed[i].command, file.commands[i].text) << i;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, StreamerFaultTest,
                          ::testing::Values(FaultCase{"ping_pong", false},
                                            FaultCase{"credit", true}),
