@@ -4,8 +4,10 @@
 // like a plain Marlin, so every run ends. A crash, a hang or an exception out of run() is a
 // finding; failed, interrupted and cancelled are all fine outcomes.
 //
-// Input: byte 0 picks the window (automatic, ping-pong, credit); the rest is split at 0x1e
-// into replies, one written for each line the streamer sends.
+// Input: byte 0 picks the window (bits 0-1: automatic, ping-pong, credit), whether the
+// handshake is fuzzed too (bit 2; else M110 and M115 get sane replies) and whether the plain
+// Marlin behind the replies offers ADVANCED_OK (bit 3); the rest is split at 0x1e into
+// replies, one written for each line the streamer sends.
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -13,6 +15,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -55,42 +58,72 @@ const profiles::Settings& settings() {
   return loaded;
 }
 
-// The printer end of the link: one reply of the input per line received, then plain Marlin.
-void printer_side(int fd, std::vector<std::string> replies, std::atomic<bool>& stop) {
-  std::string pending;
-  std::size_t next = 0;
-  char buffer[4096];
-  const auto write_all = [&](const std::string& text) {
+// The printer end of the link. Once the fuzzed part begins (at once, or after a sane handshake),
+// each line received gets the next reply of the input; when they are used up it answers as a
+// plain Marlin would (with ADVANCED_OK if `advanced_ok`), so every run can end.
+struct FakePrinter {
+  int fd = -1;
+  std::vector<std::string> replies;
+  bool fuzz_handshake = false;
+  bool advanced_ok = false;
+  std::atomic<bool>& stop;
+
+  void write_all(const std::string& text) const {
     std::size_t done = 0;
     while (done < text.size()) {
       const ssize_t n = ::send(fd, text.data() + done, text.size() - done, MSG_NOSIGNAL);
       if (n <= 0) return;
       done += static_cast<std::size_t>(n);
     }
-  };
-  write_all("start\n");
-  while (!stop) {
-    const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-    if (n <= 0) {
-      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
-      return;
-    }
-    pending.append(buffer, static_cast<std::size_t>(n));
-    for (std::size_t end; (end = pending.find('\n')) != std::string::npos;) {
-      const std::string line = pending.substr(0, end);
-      pending.erase(0, end + 1);
-      if (next < replies.size()) {
-        write_all(replies[next++]);
-      } else if (line.find("M115") != std::string::npos) {
-        write_all("FIRMWARE_NAME:Marlin fuzz\nCap:AUTOREPORT_TEMP:0\nok\n");
-      } else if (line.find("M114") != std::string::npos) {
-        write_all("X:0.00 Y:200.00 Z:20.90 E:0.00 Count X:0 Y:0 Z:0\nok\n");
-      } else {
-        write_all("ok\n");
+  }
+
+  std::string sane_reply(const std::string& line) const {
+    std::string ok = "ok";
+    // "N12 G1 X5*71": the line number an ADVANCED_OK firmware names in its ok.
+    if (advanced_ok && line.size() > 1 && line[0] == 'N')
+      ok += " N" + line.substr(1, line.find(' ') - 1) + " P15 B3";
+    ok += "\n";
+    if (line.find("M115") != std::string::npos)
+      return std::string("FIRMWARE_NAME:Marlin fuzz\nCap:AUTOREPORT_TEMP:0\n") +
+             (advanced_ok ? "Cap:ADVANCED_OK:1\n" : "") + ok;
+    if (line.find("M105") != std::string::npos) return "ok T:210.00 /210.00 B:60.00 /60.00\n";
+    if (line.find("M114") != std::string::npos)
+      return "X:0.00 Y:200.00 Z:20.90 E:0.00 Count X:0 Y:0 Z:0\n" + ok;
+    return ok;
+  }
+
+  void run() const {
+    // With ZIPFAB_FUZZ_LOG set, the conversation goes to stderr, to follow a finding.
+    const bool transcript = std::getenv("ZIPFAB_FUZZ_LOG") != nullptr;
+    bool fuzzing = fuzz_handshake;
+    std::size_t next = 0;
+    std::string pending;
+    char buffer[4096];
+    write_all("start\n");
+    while (!stop) {
+      const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+      if (n <= 0) {
+        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) continue;
+        return;
+      }
+      pending.append(buffer, static_cast<std::size_t>(n));
+      for (std::size_t end; (end = pending.find('\n')) != std::string::npos;) {
+        const std::string line = pending.substr(0, end);
+        pending.erase(0, end + 1);
+        if (transcript) std::fprintf(stderr, "host> %s\n", line.c_str());
+        const bool handshake =
+            line.find("M110") != std::string::npos || line.find("M115") != std::string::npos;
+        if (!handshake) fuzzing = true;
+        if (fuzzing && next < replies.size()) {
+          if (transcript) std::fprintf(stderr, "printer< %s\n", replies[next].c_str());
+          write_all(replies[next++]);
+        } else {
+          write_all(sane_reply(line));
+        }
       }
     }
   }
-}
+};
 
 // Resumes the mesh pause when it comes.
 class Resumer : public printer::StreamerObserver {
@@ -128,7 +161,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   timeval tick{0, 20000};
   ::setsockopt(ends[1], SOL_SOCKET, SO_RCVTIMEO, &tick, sizeof tick);
   std::atomic<bool> stop{false};
-  std::thread printer(printer_side, ends[1], std::move(replies), std::ref(stop));
+  const FakePrinter fake{ends[1], std::move(replies), (data[0] & 4) != 0, (data[0] & 8) != 0, stop};
+  std::thread printer([&fake] { fake.run(); });
 
   auto options = printer::StreamerOptions::from_settings(settings());
   options.window = kWindows[data[0] & 3];
@@ -136,7 +170,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.long_command_timeout_s = 0.2;
   options.probe_timeout_s = 0.05;
   options.probe_attempts = 1;
-  options.connect_timeout_s = 0.5;
+  options.connect_timeout_s = 3;  // M110 is retried after 2 s
   options.boot_quiet_s = 0.01;
   options.resend_quiet_s = 0.002;
   options.paused_poll_s = 0.05;

@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -56,10 +57,12 @@ inline std::vector<std::string> lines_of(std::string_view text) {
   return lines;
 }
 
-// Once per process: the libraries' logging off, so the fuzzer's own output stays readable.
+// Once per process: the libraries' logging off, so the fuzzer's own output stays readable;
+// ZIPFAB_FUZZ_LOG=debug (or another level) turns it on to follow a finding.
 inline void quiet_logs() {
   static const bool done = [] {
-    spdlog::set_level(spdlog::level::off);
+    const char* level = std::getenv("ZIPFAB_FUZZ_LOG");
+    spdlog::set_level(level != nullptr ? spdlog::level::from_str(level) : spdlog::level::off);
     return true;
   }();
   (void)done;

@@ -83,18 +83,21 @@ def printer_reply():
 
 
 def streamer_replies():
+    """Byte 0: window (bits 0-1), fuzzed handshake (bit 2), ADVANCED_OK behind (bit 3)."""
     marlin = ["", "FIRMWARE_NAME:Marlin 2.1.2\nCap:AUTOREPORT_TEMP:1\nCap:ADVANCED_OK:0\nok\n"]
     for window in (0, 1, 2):
-        put("fuzz_streamer_replies", bytes([window]) + "\x1e".join(marlin).encode())
+        put("fuzz_streamer_replies", bytes([window | 4]) + "\x1e".join(marlin).encode())
+        put("fuzz_streamer_replies", bytes([window | 8]) + b"ok\n", f"sane-handshake-{window}")
     credit = ["", "FIRMWARE_NAME:Marlin 2.1.2\nCap:ADVANCED_OK:1\nok\n"] + \
         [f"ok N{n} P15 B3\n" for n in range(1, 12)]
-    put("fuzz_streamer_replies", bytes([2]) + "\x1e".join(credit).encode(), "credit")
+    put("fuzz_streamer_replies", bytes([2 | 4 | 8]) + "\x1e".join(credit).encode(), "credit")
     faults = ["", "FIRMWARE_NAME:Marlin\nok\n", "ok\n", "Error:checksum mismatch, Last Line: 1\n"
               "Resend: 2\nok\n", "ok\n", "echo:busy: processing\n", "ok\n", "ok\nok\n",
               "T:200.0 /210.0 B:60.0 /60.0\n", "start\n", "ok\n", "//action:pause\nok\n",
               "Resend: 99\nok\n", "rs N1\n", "X:0.00 Y:200.00 Z:20.90 E:0.00 Count X:0\nok\n",
               "Error:Thermal Runaway, system stopped! Heater_ID: 0\n"]
-    put("fuzz_streamer_replies", bytes([1]) + "\x1e".join(faults).encode(), "faults")
+    put("fuzz_streamer_replies", bytes([1 | 4]) + "\x1e".join(faults).encode(), "faults")
+    put("fuzz_streamer_replies", bytes([1]) + "\x1e".join(faults[2:]).encode(), "faults-printing")
 
 
 def slice_gcode(work):
@@ -219,6 +222,9 @@ def journal(work):
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
+        if os.environ.get("ZIPFAB_SEEDS_ONLY") == "streamer":
+            streamer_replies()
+            return
         control_socket()
         printer_reply()
         streamer_replies()
