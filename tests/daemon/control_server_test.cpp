@@ -316,7 +316,9 @@ TEST_F(ControlServerTest, EdgeNumbersStringsAndNestingGetErrorsAndTheServerGoesO
     } else {
       EXPECT_EQ(reply["error"]["code"], c.code) << reply.dump();
       const auto message = reply["error"]["message"].get<std::string>();
-      if (!c.message.empty()) EXPECT_EQ(message, c.message);
+      if (!c.message.empty()) {
+        EXPECT_EQ(message, c.message);
+      }
       // Whatever the request held, the message echoes a bounded part of it.
       EXPECT_LE(message.size(), 320u) << message;
     }
