@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "profiles/closest_name.hpp"
+#include "profiles/excerpt.hpp"
 #include "profiles/input_error.hpp"
 
 namespace zipfab::daemon {
@@ -251,7 +252,8 @@ class Parser {
   void parse_sim(const YAML::Node& node, const std::string& prefix, SimConfig& sim) {
     auto keys = check_keys(node, prefix,
                            {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "seed",
-                            "baud", "program", "stall_at_line", "stall_s"});
+                            "baud", "program", "stall_at_line", "stall_s", "stepper_timeout_s",
+                            "idle_timeout_s", "idle_timeout_style", "inactivity_shutdown_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     if (keys.contains("time_scale"))
       sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
@@ -276,6 +278,17 @@ class Parser {
       sim.stall_at_line =
           static_cast<std::int64_t>(count_value(keys["stall_at_line"], key("stall_at_line")));
     if (keys.contains("stall_s")) sim.stall_s = non_negative(keys["stall_s"], key("stall_s"));
+    for (auto [name, field] : {std::pair{"stepper_timeout_s", &sim.stepper_timeout_s},
+                               std::pair{"idle_timeout_s", &sim.idle_timeout_s},
+                               std::pair{"inactivity_shutdown_s", &sim.inactivity_shutdown_s}}) {
+      if (keys.contains(name)) *field = non_negative(keys[name], key(name));
+    }
+    if (keys.contains("idle_timeout_style")) {
+      sim.idle_timeout_style = string_value(keys["idle_timeout_style"], key("idle_timeout_style"));
+      if (sim.idle_timeout_style != "marlin" && sim.idle_timeout_style != "klipper")
+        throw error(keys["idle_timeout_style"], key("idle_timeout_style"),
+                    fmt::format("'{}' is not marlin or klipper", excerpt(sim.idle_timeout_style)));
+    }
     if (keys.contains("program")) {
       sim.program = keys["program"].IsNull() ? "" : string_value(keys["program"], key("program"));
       if (sim.program.find('/') != std::string::npos) sim.program = resolve(sim.program);

@@ -19,7 +19,13 @@ struct SimConfig {
   long baud = 0;                    // 0: no byte delay
   std::int64_t stall_at_line = -1;  // >= 0: stop answering when this line arrives ...
   double stall_s = 5;               // ... for this long (a printer that does not respond)
-  std::string program;              // zipfab-sim; "" = beside the zipfabd executable, then PATH
+  // The simulated firmware's own idle timers, in simulated seconds (0: off): zipfab-sim's
+  // --stepper-timeout-s, --idle-timeout-s with --idle-timeout-style, --inactivity-shutdown-s.
+  double stepper_timeout_s = 0;
+  double idle_timeout_s = 0;
+  std::string idle_timeout_style = "marlin";
+  double inactivity_shutdown_s = 0;
+  std::string program;  // zipfab-sim; "" = beside the zipfabd executable, then PATH
 };
 
 struct PrinterConfig {

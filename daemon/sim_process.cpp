@@ -105,6 +105,16 @@ std::filesystem::path SimProcess::ensure_running() {
     args.push_back("--corrupt-rate");
     args.push_back(fmt::format("{}", config_.corrupt_rate));
   }
+  for (auto [flag, seconds] :
+       {std::pair{"--stepper-timeout-s", config_.stepper_timeout_s},
+        std::pair{"--idle-timeout-s", config_.idle_timeout_s},
+        std::pair{"--inactivity-shutdown-s", config_.inactivity_shutdown_s}}) {
+    if (seconds <= 0) continue;
+    args.push_back(flag);
+    args.push_back(fmt::format("{}", seconds));
+  }
+  args.push_back("--idle-timeout-style");
+  args.push_back(config_.idle_timeout_style);
   std::vector<char*> argv;
   for (auto& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);

@@ -58,6 +58,22 @@ int main(int argc, char** argv) {
   app.add_option("--hotend-tau-s", o.hotend_tau_s, "Hotend heating time constant")
       ->capture_default_str();
   app.add_option("--bed-tau-s", o.bed_tau_s, "Bed heating time constant")->capture_default_str();
+  app.add_option("--stepper-timeout-s", o.stepper_timeout_s,
+                 "Steppers off after S simulated s without motion (M84 S sets it; 0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--idle-timeout-s", o.idle_timeout_s,
+                 "Heaters off after S simulated s idle (M86 S / SET_IDLE_TIMEOUT; 0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--idle-timeout-style", o.idle_timeout_style,
+                 "marlin: hotend idle timeout (M86); klipper: idle_timeout, motors off too")
+      ->check(CLI::IsMember({"marlin", "klipper"}))
+      ->capture_default_str();
+  app.add_option("--inactivity-shutdown-s", o.inactivity_shutdown_s,
+                 "Halt after S simulated s without motion (M85 S sets it; 0 = never)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--seed", o.seed, "Fault injection seed")->capture_default_str();
   app.add_option("--corrupt-rate", o.corrupt_rate, "Fraction of received lines corrupted")
       ->check(CLI::Range(0.0, 1.0));

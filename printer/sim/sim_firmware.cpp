@@ -81,7 +81,8 @@ SimFirmware::SimFirmware(const SimOptions& options, EntrySink on_entry, EventSin
       rng_(options.seed),
       rx_capacity_(options.rx_buffer_bytes > 1 ? options.rx_buffer_bytes - 1 : 1),
       hotend_(options.hotend_tau_s, options.ambient_c, options.heat_time_scale),
-      bed_(options.bed_tau_s, options.ambient_c, options.heat_time_scale) {
+      bed_(options.bed_tau_s, options.ambient_c, options.heat_time_scale),
+      timers_(options) {
   if (opt_.bufsize < 1) opt_.bufsize = 1;
   if (opt_.planner_blocks < 2) opt_.planner_blocks = 2;
   if (opt_.max_cmd_size < 8) opt_.max_cmd_size = 8;
@@ -437,10 +438,35 @@ void SimFirmware::run(double now_s) {
     }
     if (disconnect_ || halted_ || stall_until_s_) return;
     autoreport(now_s);
+    idle_timers(now_s);
+    if (halted_) return;
     if (queue_.empty()) return;
     if (!step_head(now_s)) return;
     if (halted_ || queue_.empty()) return;
     queue_.pop_front();
+  }
+}
+
+void SimFirmware::idle_timers(double now_s) {
+  const auto fired = timers_.poll(now_s, hotend_.temperature_c(now_s), steppers_on_);
+  if (fired.steppers_off) {
+    steppers_on_ = false;  // the position is no longer held
+    event("steppers_off", last_n_, 0, now_s);
+  }
+  // Klipper's timer also fires on a printer that is already idle and cold: only a firing that
+  // switched something off is an event.
+  const bool something_on = hotend_.target_c() > 0 || bed_.target_c() > 0 || fired.steppers_off;
+  if (fired.heaters_off && (something_on || !timers_.klipper_style())) {
+    // Marlin's timed_out() lowers but never raises; Klipper's TURN_OFF_HEATERS.
+    if (!timers_.klipper_style()) print("Hotend Idle Timeout");
+    hotend_.set_target(0, now_s);
+    bed_.set_target(0, now_s);
+    event("idle_timeout", last_n_, 0, now_s);
+  }
+  if (fired.kill) {
+    print("Error:KILL caused by too much inactive time - current command: " + last_command_);
+    event("inactivity_shutdown", last_n_, 0, now_s);
+    kill(now_s);
   }
 }
 
@@ -459,6 +485,7 @@ double SimFirmware::next_wakeup_s(double now_s) const {
     t = std::min(t, *opt_.thermal_runaway_at_s);
   if (halted_) return rx_.empty() ? t : now_s;
   if (autoreport_s_ > 0) t = std::min(t, next_autoreport_s_);
+  t = std::min(t, timers_.next_deadline_s());
   if (!rx_.empty() && queue_.size() < static_cast<std::size_t>(opt_.bufsize)) return now_s;
   if (queue_.empty()) return t;
   const Command& c = queue_.front();
@@ -576,6 +603,7 @@ void SimFirmware::trace(const Command& c, double now_s) {
 }
 
 void SimFirmware::finish(Command& c, double now_s, bool send_ok) {
+  last_command_ = c.cmd;
   trace(c, now_s);
   if (send_ok) ok_to_send(c, now_s);
   c.phase = Phase::finish;
@@ -598,10 +626,13 @@ void SimFirmware::move(const Command& c, double now_s) {
   const double feed_mm_s = std::min(feed_mm_min_ / 60.0, opt_.max_feed_mm_s);
   const double duration_s = (distance > 0 && feed_mm_s > 0) ? distance / feed_mm_s : 0;
   stats_.sim_motion_s += duration_s;
+  double end_s = now_s;
   if (duration_s > 0 && opt_.time_scale > 0) {
     const double start = planner_.empty() ? now_s : std::max(now_s, planner_.back());
-    planner_.push_back(start + duration_s * opt_.time_scale);
+    end_s = start + duration_s * opt_.time_scale;
+    planner_.push_back(end_s);
   }
+  if (distance > 0) timers_.note_motion(end_s, ne != e_);
   e_total_ += ne - e_;
   x_ = nx;
   y_ = ny;
@@ -616,6 +647,7 @@ bool SimFirmware::begin(Command& c, double now_s) {
     print("echo:Unknown command: \"" + c.cmd + "\"");
     finish(c, now_s);
   };
+  if (c.letter == '?' && extended_command(c, now_s)) return true;
   if (c.letter == 'G') {
     switch (c.code) {
       case 0:
@@ -668,7 +700,23 @@ bool SimFirmware::begin(Command& c, double now_s) {
         break;
       case 18:
       case 84:
-        steppers_on_ = false;
+        // With S it only sets the stepper inactivity timeout (S0: never); it disables nothing.
+        if (p.has('S')) {
+          timers_.set_stepper_timeout(p.get('S'), now_s);
+        } else {
+          steppers_on_ = false;
+        }
+        break;
+      case 85:
+        if (p.has('S')) timers_.set_inactivity_shutdown(p.get('S'), now_s);
+        break;
+      case 86:
+        if (timers_.klipper_style()) {
+          unknown();
+          return true;
+        }
+        if (p.has('T')) timers_.set_idle_trigger(p.get('T'));
+        if (p.has('S')) timers_.set_idle_timeout(p.get('S'), now_s);
         break;
       case 104:
         hotend_.set_target(p.get('S', hotend_.target_c()), now_s);
@@ -863,6 +911,38 @@ bool SimFirmware::begin(Command& c, double now_s) {
   return true;
 }
 
+// Klipper's extended commands that the timers and the position recovery need.
+bool SimFirmware::extended_command(Command& c, double now_s) {
+  const std::string_view cmd = c.cmd;
+  const auto word_end = cmd.find(' ');
+  const std::string_view word = cmd.substr(0, word_end);
+  const std::string_view rest = word_end == std::string_view::npos ? "" : cmd.substr(word_end + 1);
+  auto value = [&](std::string_view key) -> std::optional<double> {
+    const auto at = rest.find(std::string(key) + "=");
+    if (at == std::string_view::npos) return std::nullopt;
+    return std::strtod(std::string(rest.substr(at + key.size() + 1)).c_str(), nullptr);
+  };
+  if (word == "SET_IDLE_TIMEOUT" && timers_.klipper_style()) {
+    if (auto timeout = value("TIMEOUT")) {
+      timers_.set_idle_timeout(*timeout, now_s);
+      char text[96];
+      std::snprintf(text, sizeof text, "// idle_timeout: Timeout set to %.2f s", *timeout);
+      print(text);
+    }
+    finish(c, now_s);
+    return true;
+  }
+  if (word == "SET_KINEMATIC_POSITION" && timers_.klipper_style()) {
+    if (auto v = value("X")) x_ = *v;
+    if (auto v = value("Y")) y_ = *v;
+    if (auto v = value("Z")) z_ = *v;
+    steppers_on_ = true;
+    finish(c, now_s);
+    return true;
+  }
+  return false;
+}
+
 bool SimFirmware::step_head(double now_s) {
   Command& c = queue_.front();
   if (c.phase == Phase::begin && begin(c, now_s)) return true;
@@ -934,6 +1014,9 @@ bool SimFirmware::step_head(double now_s) {
           if (all || p.seen('Y')) y_ = 0;
           if (all || p.seen('Z')) z_ = 0;
           steppers_on_ = true;
+          timers_.note_motion(now_s, false);
+        } else {
+          timers_.note_dwell(now_s);
         }
         finish(c, now_s);
         return true;
@@ -949,6 +1032,7 @@ bool SimFirmware::step_head(double now_s) {
         keepalive(c, now_s, done_s);
         if (now_s < done_s && wait_for_heatup_) return false;
         wait_for_heatup_ = false;
+        timers_.note_motion(now_s, false);  // Marlin's heat waits keep the steppers' timers reset
         finish(c, now_s);
         return true;
       }

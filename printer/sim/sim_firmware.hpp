@@ -11,6 +11,7 @@
 #include <string_view>
 
 #include "printer/sim/sim_heater.hpp"
+#include "printer/sim/sim_idle_timers.hpp"
 #include "printer/sim/sim_options.hpp"
 #include "printer/sim/sim_trace.hpp"
 
@@ -82,6 +83,8 @@ class SimFirmware {
   void reset(double now_s);
   void quickstop();
   void autoreport(double now_s);
+  void idle_timers(double now_s);
+  bool extended_command(Command& c, double now_s);  // Klipper-style SET_... commands
 
   // helpers
   void print(std::string_view line);  // appends line + "\n"
@@ -124,6 +127,8 @@ class SimFirmware {
   int fan_ = 0;
   bool steppers_on_ = false;
   SimHeater hotend_, bed_;
+  SimIdleTimers timers_;
+  std::string last_command_;  // what M85's kill message names
   double autoreport_s_ = 0, next_autoreport_s_ = 0;
   bool wait_for_user_ = false, wait_for_heatup_ = false;
 

@@ -33,6 +33,13 @@ struct SimOptions {
   double temp_window_c = 1.0;    // M109/M190 are done within this of the target (TEMP_WINDOW)
   double max_feed_mm_s = 200.0;  // moves faster than this take this feed (also G28 and G0 w/o F)
 
+  // ---- the firmware's own idle timers (simulated s, times time_scale; 0 = off) ---------------
+  double stepper_timeout_s = 0;  // --stepper-timeout-s: M84/M18 S (Marlin default 120)
+  double idle_timeout_s = 0;     // --idle-timeout-s: heaters (and motors) off when idle
+  std::string idle_timeout_style = "marlin";  // --idle-timeout-style: marlin (M86) | klipper
+  double idle_trigger_c = 180;       // marlin style: runs while the hotend is this hot (M86 T)
+  double inactivity_shutdown_s = 0;  // --inactivity-shutdown-s: M85 halts the firmware
+
   // ---- fault injection (deterministic for a given seed) -------------------------------------
   std::uint64_t seed = 1;                          // --seed
   double corrupt_rate = 0.0;                       // --corrupt-rate: flip a byte of a received line

@@ -228,6 +228,23 @@ TEST(DaemonConfig, YamlSyntaxErrorNamesItsLine) {
             "/etc/zipfab/zipfabd.yaml:2: not valid YAML: illegal map value");
 }
 
+TEST(DaemonConfig, TheSimulatedFirmwaresIdleTimers) {
+  auto config = DaemonConfig::parse(
+      one_sim("    sim: {idle_timeout_s: 600, idle_timeout_style: klipper, stepper_timeout_s: 120,"
+              " inactivity_shutdown_s: 900}\n"),
+      "x.yaml");
+  const auto& sim = config.printers[0].sim;
+  EXPECT_DOUBLE_EQ(sim.idle_timeout_s, 600);
+  EXPECT_EQ(sim.idle_timeout_style, "klipper");
+  EXPECT_DOUBLE_EQ(sim.stepper_timeout_s, 120);
+  EXPECT_DOUBLE_EQ(sim.inactivity_shutdown_s, 900);
+  EXPECT_EQ(DaemonConfig::parse(one_sim(""), "x.yaml").printers[0].sim.idle_timeout_style,
+            "marlin");
+  EXPECT_EQ(error_of(one_sim("    sim: {idle_timeout_style: reprap}\n")),
+            "/etc/zipfab/zipfabd.yaml:6: key 'printers[0].sim.idle_timeout_style': 'reprap' is "
+            "not marlin or klipper");
+}
+
 TEST(DaemonConfig, ReplyTimeoutAndSimulatedSilence) {
   const std::string f = "/etc/zipfab/zipfabd.yaml:";
   auto config = DaemonConfig::parse(
