@@ -3,10 +3,24 @@
 #include <algorithm>
 
 #include "printer/gcode_format.hpp"
+#include "printer/line_protocol.hpp"
 #include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {
+
+std::vector<std::string> split_commands(const std::string& text) {
+  std::vector<std::string> commands;
+  std::size_t start = 0;
+  while (start <= text.size()) {
+    auto end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    auto prepared = LineProtocol::prepare(std::string_view(text).substr(start, end - start));
+    if (prepared.kind == LineKind::command) commands.push_back(std::move(prepared.text));
+    start = end + 1;
+  }
+  return commands;
+}
 
 FirmwarePauseOptions FirmwarePauseOptions::from_settings(const profiles::Settings& settings) {
   FirmwarePauseOptions options;
@@ -28,6 +42,10 @@ FirmwarePauseOptions FirmwarePauseOptions::from_settings(const profiles::Setting
   options.hotend_temperature_c = settings.get_real("hotend_temperature_c");
   options.travel_speed_mm_s = settings.get_real("travel_speed_mm_s");
   options.z_speed_mm_s = settings.get_real("max_z_speed_mm_s");
+  options.disarm_timers = split_commands(
+      settings.expand_template(settings.get_string("pause_disarm_gcode"), "pause_disarm_gcode"));
+  options.restore_timers = split_commands(
+      settings.expand_template(settings.get_string("pause_restore_gcode"), "pause_restore_gcode"));
   return options;
 }
 
@@ -61,6 +79,8 @@ std::string g1_z(double z, double speed_mm_s) {
   return line;
 }
 
+}  // namespace
+
 std::string g0_xy(double x, double y, double speed_mm_s) {
   std::string line = "G0 X";
   append_xyz(line, x);
@@ -70,8 +90,6 @@ std::string g0_xy(double x, double y, double speed_mm_s) {
   append_feed(line, speed_mm_s);
   return line;
 }
-
-}  // namespace
 
 PauseSequence firmware_pause_sequence(const FirmwarePauseOptions& options,
                                       const PauseState& state) {
@@ -89,6 +107,8 @@ PauseSequence firmware_pause_sequence(const FirmwarePauseOptions& options,
   std::string text;
   dialect.set_hotend(text, options.standby_temperature_c);  // the bed keeps its temperature
   dialect.keep_steppers_on(text);
+  take_lines(text, park);
+  park.insert(park.end(), options.disarm_timers.begin(), options.disarm_timers.end());
   dialect.message(text, options.message);
   take_lines(text, park);
 
@@ -112,6 +132,7 @@ PauseSequence firmware_pause_sequence(const FirmwarePauseOptions& options,
     append_feed(feed, state.feed_mm_s);
     resume.push_back(std::move(feed));
   }
+  resume.insert(resume.end(), options.restore_timers.begin(), options.restore_timers.end());
   return sequence;
 }
 

@@ -28,6 +28,11 @@ struct FirmwarePauseOptions {
   double travel_speed_mm_s = 150;
   double z_speed_mm_s = 10;
   std::string message = "Lay mesh, then resume";  // LCD (M117) and M0 text, ASCII
+  // The firmware's idle and safety timers (pause_disarm_gcode / pause_restore_gcode, expanded):
+  // disarmed once parked, restored at the end of the resume, so a long pause is not ended by
+  // the firmware switching the heaters or motors off.
+  std::vector<std::string> disarm_timers;
+  std::vector<std::string> restore_timers;
 
   static FirmwarePauseOptions from_settings(const profiles::Settings& settings);
 };
@@ -43,10 +48,12 @@ struct PauseState {
 // The three parts, one command per string (no '\n'). The streamer runs `park`, waits for the
 // operator itself, then runs `resume`; a file pause puts `pause` between them.
 //   park:   M400, M83, G1 E-<retract>, G1 Z<z+lift>, G0 X<park_x> Y<park_y>,
-//           standby hotend temperature (the bed is not touched), keep steppers on, M117 message
+//           standby hotend temperature (the bed is not touched), keep steppers on, disarm the
+//           firmware's idle timers, M117 message
 //   pause:  M0 <message> / M600 / M25 (flavour: see gcode_flavour.hpp); empty for host mode
 //   resume: reheat and wait, G0 X<x> Y<y> (at the lifted Z), G1 Z<z>, G1 E<retract> (still
-//           M83), then G92 E<e> and M82 for absolute E (relative: stays M83), G1 F<feed>
+//           M83), then G92 E<e> and M82 for absolute E (relative: stays M83), G1 F<feed>,
+//           restore the firmware's idle timers
 struct PauseSequence {
   std::vector<std::string> park;
   std::vector<std::string> pause;
@@ -55,6 +62,12 @@ struct PauseSequence {
   // Every line in order, each followed by '\n'.
   std::string text() const;
 };
+
+// "G0 X<x> Y<y> F<feed>", the park and return moves.
+std::string g0_xy(double x, double y, double speed_mm_s);
+
+// Splits G-code text into commands, comments and blank lines removed.
+std::vector<std::string> split_commands(const std::string& text);
 
 PauseSequence firmware_pause_sequence(const FirmwarePauseOptions& options, const PauseState& state);
 

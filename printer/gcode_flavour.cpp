@@ -95,10 +95,9 @@ void GcodeDialect::keep_steppers_on(std::string& out) const {
     // RepRapFirmware only lowers idle motors to their idle current: nothing to do.
     case GcodeFlavour::reprap:
       break;
+    // Klipper has no stepper timeout of its own: its [idle_timeout] switches motors and heaters
+    // off together, and the profile's pause_disarm_gcode disarms it (SET_IDLE_TIMEOUT).
     case GcodeFlavour::klipper:
-      out += "SET_IDLE_TIMEOUT TIMEOUT=";
-      append_integer(out, klipper_pause_idle_timeout_s);
-      out += '\n';
       break;
   }
 }

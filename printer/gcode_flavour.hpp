@@ -15,9 +15,11 @@ namespace zipfab::printer {
 //            M226 is the in-file pause (RRF's M0 ends the print, and M25 is meant for other
 //            input channels, so m0 and m25 both become M226); idle motors only drop to their
 //            idle current, they are never disabled, so nothing is needed to keep them on.
-//   klipper  as Marlin for temperatures; SET_IDLE_TIMEOUT TIMEOUT=<s> keeps steppers and heaters
-//            on (Klipper's M84 would switch the motors off); PAUSE (needs [pause_resume]) is the
-//            m0 pause; SET_PRINT_STATS_INFO TOTAL_LAYER / CURRENT_LAYER report layers.
+//   klipper  as Marlin for temperatures; nothing keeps the steppers on by itself (Klipper's M84
+//            would switch the motors off): its [idle_timeout] turns motors and heaters off
+//            together, and the profile's pause_disarm_gcode (SET_IDLE_TIMEOUT TIMEOUT=<s>)
+//            disarms it; PAUSE (needs [pause_resume]) is the m0 pause;
+//            SET_PRINT_STATS_INFO TOTAL_LAYER / CURRENT_LAYER report layers.
 enum class GcodeFlavour { marlin, reprap, klipper };
 
 std::string_view to_string(GcodeFlavour flavour);
@@ -62,8 +64,5 @@ class GcodeDialect {
  private:
   GcodeFlavour flavour_;
 };
-
-// Klipper's idle timeout during a firmware pause: long enough for any mesh placement.
-inline constexpr int klipper_pause_idle_timeout_s = 86400;
 
 }  // namespace zipfab::printer

@@ -1,28 +1,52 @@
 #include "printer/host_pause.hpp"
 
+#include <algorithm>
+
+#include "printer/gcode_format.hpp"
 #include "printer/line_protocol.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {
-
-std::vector<std::string> split_commands(const std::string& text) {
-  std::vector<std::string> commands;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    auto end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    auto prepared = LineProtocol::prepare(std::string_view(text).substr(start, end - start));
-    if (prepared.kind == LineKind::command) commands.push_back(std::move(prepared.text));
-    start = end + 1;
-  }
-  return commands;
-}
 
 HostPause::HostPause(const profiles::Settings& settings)
     : options_(FirmwarePauseOptions::from_settings(settings)) {
   options_.mode = PauseMode::host;
   cancel_ =
       split_commands(settings.expand_template(settings.get_string("cancel_gcode"), "cancel_gcode"));
+  // {park_z} is known only at the pause; every other placeholder is checked now.
+  const std::string& rehome = settings.get_string("pause_rehome_gcode");
+  static constexpr std::string_view kParkZ = "{park_z}";
+  std::size_t start = 0;
+  while (true) {
+    auto at = rehome.find(kParkZ, start);
+    rehome_parts_.push_back(settings.expand_template(
+        std::string_view(rehome).substr(start,
+                                        at == std::string::npos ? std::string::npos : at - start),
+        "pause_rehome_gcode"));
+    if (at == std::string::npos) break;
+    start = at + kParkZ.size();
+  }
+}
+
+double HostPause::park_z(double recorded_z) const {
+  return std::max(recorded_z, std::min(recorded_z + options_.lift, options_.max_height));
+}
+
+std::vector<std::string> HostPause::rehome_commands(double z) const {
+  std::string text;
+  for (std::size_t i = 0; i < rehome_parts_.size(); ++i) {
+    if (i > 0) append_xyz(text, z);
+    text += rehome_parts_[i];
+  }
+  auto commands = split_commands(text);
+  commands.push_back(g0_xy(options_.park_x, options_.park_y, options_.travel_speed_mm_s));
+  return commands;
+}
+
+std::vector<std::string> HostPause::reheat_bed_commands(double bed_c) const {
+  std::string text;
+  GcodeDialect(options_.flavour).wait_bed(text, bed_c);
+  return split_commands(text);
 }
 
 std::string HostPause::message_for(PauseReason reason, const std::string& mesh_name) {

@@ -36,6 +36,15 @@ class HostPause {
   // The profile's cancel_gcode with {placeholders} expanded: heaters off, lift, park, motors off.
   std::vector<std::string> cancel_commands() const { return cancel_; }
 
+  // Where the park sequence leaves the head's Z for a pause recorded at `recorded_z`.
+  double park_z(double recorded_z) const;
+  // After the motors went off while parked: pause_rehome_gcode ({park_z} replaced), then back to
+  // the park position.
+  std::vector<std::string> rehome_commands(double park_z) const;
+  // After the heaters went off while parked: reheat the bed and wait (the hotend's reheat is the
+  // resume plan's first step).
+  std::vector<std::string> reheat_bed_commands(double bed_c) const;
+
   const FirmwarePauseOptions& options() const { return options_; }
   bool marlin_like() const { return options_.flavour != GcodeFlavour::reprap; }
 
@@ -45,9 +54,7 @@ class HostPause {
  private:
   FirmwarePauseOptions options_;
   std::vector<std::string> cancel_;
+  std::vector<std::string> rehome_parts_;  // pause_rehome_gcode expanded, split at {park_z}
 };
-
-// Splits G-code text into commands, comments and blank lines removed.
-std::vector<std::string> split_commands(const std::string& text);
 
 }  // namespace zipfab::printer

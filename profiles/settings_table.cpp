@@ -41,6 +41,12 @@ const std::vector<SettingDef>& build_table() {
       {"max_line_bytes", T::integer, G::printer, "bytes", "96", 32, 1024, {}, "Longest line the firmware accepts (Marlin MAX_CMD_SIZE)."},
       {"max_acceleration_mm_s2", T::real, G::printer, "mm/s²", "1000", 50, 100000, {}, "Acceleration used for the time estimate."},
       {"max_z_speed_mm_s", T::real, G::printer, "mm/s", "10", 0.5, 200, {}, "Fastest Z move (layer changes, lifts)."},
+      {"idle_timeout_s", T::real, G::printer, "s", "0", 0, 604800, {}, "The shortest of the firmware's own idle and safety timers that end a pause on an idle machine (Marlin's hotend idle timeout, Prusa's safety timer, Klipper's [idle_timeout]); 0 = none. Shown to the operator and used for the keep-awake interval."},
+      {"idle_timeout_stops_motors", T::boolean, G::printer, "", "false", 0, 0, {}, "When that timer fires the firmware also switches the motors off (Klipper's idle_timeout runs M84): the head's position is then lost."},
+      {"pause_disarm_gcode", T::text, G::printer, "", "", 0, 0, {}, "Sent after parking at a pause: disarms the firmware's idle and safety timers (Marlin `M86 S0` and `M85 S0`, Prusa `M86 S0`, Klipper `SET_IDLE_TIMEOUT TIMEOUT=86400`)."},
+      {"pause_restore_gcode", T::text, G::printer, "", "", 0, 0, {}, "Sent at the end of the resume: restores the timers pause_disarm_gcode disarmed (`M86 S{idle_timeout_s}`, `SET_IDLE_TIMEOUT TIMEOUT={idle_timeout_s}`); {setting_name} placeholders are replaced."},
+      {"pause_keepalive_gcode", T::string, G::printer, "", "M105", 0, 0, {}, "A harmless command sent while paused (every 5 s, or every third of idle_timeout_s if that is shorter), whatever the auto-report setting: it keeps a firmware awake that restarts its timers on host traffic (Prusa and Klipper restart theirs on a dwell: `G4 P1`)."},
+      {"pause_rehome_gcode", T::text, G::printer, "", "G28 X Y", 0, 0, {}, "Sent by `zipfab resume --rehome` when the position was lost while paused (motors off): homes X and Y and keeps Z, which the operator confirms did not move; {park_z} is the parked Z (Klipper: `G28 X Y` then `SET_KINEMATIC_POSITION Z={park_z}`)."},
       // --- material ---
       {"material_name", T::string, G::material, "", "PLA", 0, 0, {}, "Name shown in summaries and the manifest."},
       {"hotend_temperature_c", T::real, G::material, "°C", "210", 0, 450, {}, "Hotend temperature after the first layer."},

@@ -29,3 +29,12 @@ rx_buffer_bytes: 128
 command_buffer_lines: 4
 max_acceleration_mm_s2: 1000
 max_z_speed_mm_s: 10
+# The firmware's own idle timers (docs/operator.md, "How long a pause can last"): Marlin 2.1.3+
+# built with HOTEND_IDLE_TIMEOUT turns the hotend and the bed off after 5 min without extrusion
+# (M86); M85 halts an inactive printer. Firmware without them answers "Unknown command".
+idle_timeout_s: 300
+pause_disarm_gcode: |
+  M86 S0 ; hotend idle timeout off
+  M85 S0 ; inactivity shutdown off
+pause_restore_gcode: |
+  M86 S{idle_timeout_s}

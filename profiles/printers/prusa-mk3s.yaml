@@ -33,3 +33,10 @@ rx_buffer_bytes: 128
 command_buffer_lines: 4
 max_acceleration_mm_s2: 1250
 max_z_speed_mm_s: 12
+# Prusa-Firmware 3.x's safety timer switches the heaters off after 30 min of an idle printer; M86 sets it
+# (S0: off). See docs/operator.md, "How long a pause can last".
+idle_timeout_s: 1800
+pause_disarm_gcode: |
+  M86 S0 ; safety timer off
+pause_restore_gcode: |
+  M86 S{idle_timeout_s}

@@ -103,6 +103,8 @@ TEST_P(StreamCliMesh, SlicedPartWithMeshPauseStreamsExactlyAndPausesAsDocumented
   EXPECT_EQ(executed[m400 + 6]["cmd"], "M104 S170");               // standby of pla
   EXPECT_DOUBLE_EQ(executed[m400 + 6]["t_target_c"].get<double>(), 170.0);
   EXPECT_EQ(executed[m400 + 7]["cmd"], "M84 S0");
+  EXPECT_EQ(executed[m400 + 8]["cmd"], "M86 S0");  // generic-marlin's idle timers, disarmed
+  EXPECT_EQ(executed[m400 + 9]["cmd"], "M85 S0");
   std::size_t reheat = find(executed, "M109 S210", m400);
   ASSERT_LT(reheat + 6, executed.size());
   for (std::size_t i = m400; i <= reheat; ++i) {
@@ -117,7 +119,8 @@ TEST_P(StreamCliMesh, SlicedPartWithMeshPauseStreamsExactlyAndPausesAsDocumented
   EXPECT_NEAR(executed[reheat + 4]["e"].get<double>(), before["e"].get<double>(), 1e-4);  // G92 E
   EXPECT_EQ(executed[reheat + 5]["cmd"], "M82");
   EXPECT_EQ(executed[reheat + 6]["cmd"].get<std::string>().rfind("G1 F", 0), 0u);
-  std::size_t resume_end = reheat + 6;
+  EXPECT_EQ(executed[reheat + 7]["cmd"], "M86 S300");  // and restored, last
+  std::size_t resume_end = reheat + 7;
 
   // Without the pause sequence: exactly the file's commands, in order.
   std::vector<json> file_trace;

@@ -131,6 +131,28 @@ INSTANTIATE_TEST_SUITE_P(Modes, FirmwarePauseModes,
                                   (std::get<1>(param_info.param) ? "_relative" : "_absolute");
                          });
 
+// The profile's idle timers are disarmed once parked (before the LCD message) and restored as the
+// very last step of the resume, in every flavour and pause mode.
+TEST(FirmwarePause, DisarmsAndRestoresTheFirmwaresIdleTimers) {
+  auto settings = profiles::Settings::defaults();
+  settings.set_from_text("idle_timeout_s", "600", "test");
+  settings.set_from_text("pause_disarm_gcode", "SET_IDLE_TIMEOUT TIMEOUT=86400 ; keep it all on\n",
+                         "test");
+  settings.set_from_text("pause_restore_gcode", "SET_IDLE_TIMEOUT TIMEOUT={idle_timeout_s}",
+                         "test");
+  settings.set_from_text("gcode_flavour", "klipper", "test");
+  auto options = FirmwarePauseOptions::from_settings(settings);
+  EXPECT_EQ(options.disarm_timers, (std::vector<std::string>{"SET_IDLE_TIMEOUT TIMEOUT=86400"}));
+  EXPECT_EQ(options.restore_timers, (std::vector<std::string>{"SET_IDLE_TIMEOUT TIMEOUT=600"}));
+  options.mode = PauseMode::m0;
+  PauseState state{30, 40, 1.5, 12.34567, false, 40};
+  auto sequence = firmware_pause_sequence(options, state);
+  ASSERT_GE(sequence.park.size(), 2u);
+  EXPECT_EQ(sequence.park[sequence.park.size() - 2], "SET_IDLE_TIMEOUT TIMEOUT=86400");
+  EXPECT_EQ(sequence.park.back().rfind("M117 ", 0), 0u);
+  EXPECT_EQ(sequence.resume.back(), "SET_IDLE_TIMEOUT TIMEOUT=600");
+}
+
 TEST(FirmwarePause, FlavoursDifferInTheirCommands) {
   FirmwarePauseOptions options;
   options.mode = PauseMode::m0;
@@ -138,7 +160,7 @@ TEST(FirmwarePause, FlavoursDifferInTheirCommands) {
   options.flavour = GcodeFlavour::klipper;
   auto klipper = firmware_pause_sequence(options, state);
   EXPECT_EQ(klipper.pause, (std::vector<std::string>{"PAUSE"}));
-  EXPECT_EQ(klipper.park[6], "SET_IDLE_TIMEOUT TIMEOUT=86400");
+  EXPECT_EQ(klipper.park[6], "M117 Lay mesh, then resume");  // nothing keeps motors on by itself
   options.flavour = GcodeFlavour::reprap;
   auto reprap = firmware_pause_sequence(options, state);
   EXPECT_EQ(reprap.pause, (std::vector<std::string>{"M226"}));

@@ -165,8 +165,8 @@ TEST(ProfileLoader, NoMeshMeansPlain) {
 TEST(ProfileLoader, EveryShippedProfileLoads) {
   auto loader = source_loader();
   EXPECT_EQ(loader.available("printer"),
-            (std::vector<std::string>{"creality-ender3", "generic-marlin", "prusa-mk3s",
-                                      "prusa-mk4", "ultimaker-s5"}));
+            (std::vector<std::string>{"creality-ender3", "generic-klipper", "generic-marlin",
+                                      "prusa-mk3s", "prusa-mk4", "ultimaker-s5"}));
   EXPECT_EQ(loader.available("material"), (std::vector<std::string>{"petg", "pla", "tough-pla"}));
   EXPECT_GE(loader.available("mesh").size(), 3u);
   for (const auto& printer : loader.available("printer"))
@@ -181,7 +181,20 @@ TEST(ProfileLoader, EveryShippedProfileLoads) {
         EXPECT_NO_THROW(
             settings.expand_template(settings.get_string("cancel_gcode"), "cancel_gcode"))
             << printer;
+        for (const char* key : {"pause_disarm_gcode", "pause_restore_gcode"})
+          EXPECT_NO_THROW(settings.expand_template(settings.get_string(key), key)) << printer;
+        // {park_z} is the one placeholder known only at the pause.
+        std::string rehome = settings.get_string("pause_rehome_gcode");
+        for (auto at = rehome.find("{park_z}"); at != std::string::npos;
+             at = rehome.find("{park_z}"))
+          rehome.replace(at, 8, "20.9");
+        EXPECT_NO_THROW(settings.expand_template(rehome, "pause_rehome_gcode")) << printer;
       }
+  // The Klipper profile disarms and restores its idle timeout with the declared value.
+  auto klipper = loader.load({"generic-klipper", "pla", "fiberglass-screen-0.3", {}});
+  EXPECT_EQ(klipper.expand_template(klipper.get_string("pause_restore_gcode"), "restore"),
+            "SET_IDLE_TIMEOUT TIMEOUT=600\n");
+  EXPECT_TRUE(klipper.get_bool("idle_timeout_stops_motors"));
   EXPECT_DOUBLE_EQ(loader.load({"ultimaker-s5", "tough-pla", "fiberglass-screen-0.3", {}})
                        .get_real("filament_diameter"),
                    2.85);
