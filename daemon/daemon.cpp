@@ -446,7 +446,7 @@ std::filesystem::path Daemon::manifest_of(const JobEntry& entry, int plate) cons
 }
 
 void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
-                         bool cancel_when_parked) {
+                         bool cancel_when_parked, printer::ResumeMode mode) {
   auto& session = *sessions_.at(entry.job.printer);
   const PlateInfo info = entry.job.plates.at(
       static_cast<std::size_t>(plate - 1));  // a copy: record() replaces the job
@@ -471,6 +471,7 @@ void Daemon::start_plate(JobEntry& entry, int plate, std::optional<printer::Resu
   run.manifest = manifest_of(entry, plate);
   run.resume_point = std::move(resume);
   run.cancel_when_parked = cancel_when_parked;
+  run.resume_mode = mode;
   JobJournal* journal = entry.journal.get();
   run.on_acked = [journal, plate](std::uint64_t line, int layer, std::uint64_t acked) {
     journal->write_progress({plate, line, layer, acked});
@@ -513,25 +514,51 @@ void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent&
   if (it == jobs_.end() || is_final(it->second.job.status)) return;
   auto& entry = it->second;
   entry.journal->sync_progress();
-  entry.job.waiting_since_unix_s = unix_now_s();
-  record(entry, "paused", JobStatus::paused,
+  // Attention comes for a pause already waiting: its wait goes on.
+  if (!event.attention || entry.job.status != JobStatus::paused)
+    entry.job.waiting_since_unix_s = unix_now_s();
+  entry.attention = event.attention;
+  nlohmann::json fields = {
+      {"plate", plate},
+      {"reason", std::string(to_string(pause_reason_of(event.reason)))},
+      {"message", event.message},
+      {"layer", event.layer},
+      {"z", event.marker_z},
+      {"position",
+       {{"x", event.recorded.x},
+        {"y", event.recorded.y},
+        {"z", event.recorded.z},
+        {"e", event.recorded.e}}},
+      {"relative_e", event.recorded.relative_e},
+      {"relative_xyz", event.relative_xyz},
+      {"feed_mm_s", event.recorded.feed_mm_s},
+      {"reheat_c", event.reheat_c},
+      {"marker_line", event.marker_file_line},
+      {"last_acked_line", event.last_acked_file_line},
+      {"commands_acked", sessions_.at(entry.job.printer)->snapshot().commands_acked},
+      {"timers_disarmed", event.timers_disarmed}};
+  if (event.attention) {
+    fields["attention"] = event.attention->message;
+    fields["heaters_off"] = event.attention->heaters_off;
+    fields["position_lost"] = event.attention->position_lost;
+  }
+  record(entry, "paused", JobStatus::paused, std::move(fields));
+}
+
+void Daemon::on_plate_resumed(long long id, int plate, const printer::ResumeEvent& event) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end() || is_final(it->second.job.status)) return;
+  auto& entry = it->second;
+  entry.attention.reset();
+  if (event.timers_restored.empty()) return;
+  std::string commands;
+  for (const auto& command : event.timers_restored)
+    commands += (commands.empty() ? "" : ", ") + command;
+  record(entry, "message", entry.job.status,
          {{"plate", plate},
-          {"reason", std::string(to_string(pause_reason_of(event.reason)))},
-          {"message", event.message},
-          {"layer", event.layer},
-          {"z", event.marker_z},
-          {"position",
-           {{"x", event.recorded.x},
-            {"y", event.recorded.y},
-            {"z", event.recorded.z},
-            {"e", event.recorded.e}}},
-          {"relative_e", event.recorded.relative_e},
-          {"relative_xyz", event.relative_xyz},
-          {"feed_mm_s", event.recorded.feed_mm_s},
-          {"reheat_c", event.reheat_c},
-          {"marker_line", event.marker_file_line},
-          {"last_acked_line", event.last_acked_file_line},
-          {"commands_acked", sessions_.at(entry.job.printer)->snapshot().commands_acked}});
+          {"message", "the printer's idle timers are restored: " + commands},
+          {"timers_restored", event.timers_restored},
+          {"resume_mode", std::string(to_string(event.mode))}});
 }
 
 void Daemon::on_plate_message(long long id, int plate, const std::string& text) {
@@ -706,6 +733,8 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
            {"pause_reason", j.pause ? nlohmann::json(std::string(to_string(j.pause->reason)))
                                     : nlohmann::json(nullptr)},
            {"pause_message", j.pause ? j.pause->message : j.message},
+           {"attention",
+            entry->attention ? nlohmann::json(entry->attention->message) : nlohmann::json(nullptr)},
            {"message", j.message},
            {"confirm",
             confirm ? nlohmann::json(std::string(to_string(*confirm))) : nlohmann::json(nullptr)},
@@ -762,6 +791,7 @@ const std::string& Daemon::mesh_of(JobEntry& entry) {
 nlohmann::json Daemon::job_json(JobEntry& entry) {
   auto out = entry.job.to_json();
   out["mesh"] = mesh_of(entry);
+  out["attention"] = entry.attention ? nlohmann::json(entry.attention->message) : nullptr;
   // Between layer events the streamer knows better how far the plate is.
   if (entry.streaming && entry.job.status == JobStatus::printing) {
     const auto live = sessions_.at(entry.job.printer)->snapshot();
@@ -969,6 +999,20 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
   }
   if (entry.cancelling_restored)
     throw RpcError(rpc_code::wrong_state, fmt::format("job {} is being cancelled", job.id));
+  const std::string recover = param_string(call, "recover", false);
+  auto mode = printer::ResumeMode::normal;
+  if (recover == "reheat") {
+    mode = printer::ResumeMode::reheat;
+  } else if (recover == "rehome") {
+    mode = printer::ResumeMode::rehome;
+  } else if (!recover.empty()) {
+    throw RpcError(rpc_code::invalid_params,
+                   fmt::format("recover: '{}' is not reheat or rehome", excerpt(recover)));
+  }
+  if (entry.attention) {
+    if (auto refusal = entry.attention->refusal(mode))
+      throw RpcError(rpc_code::wrong_state, fmt::format("job {}: {}", job.id, *refusal));
+  }
   auto& session = *sessions_.at(job.printer);
   if (!entry.streaming && session.busy())
     throw RpcError(rpc_code::wrong_state,
@@ -985,16 +1029,17 @@ nlohmann::json Daemon::job_resume(const RpcCall& call) {
          {{"kind", std::string(to_string(*confirm))},
           {"user", call.peer.to_json()},
           {"wait_s", std::round(wait_s * 10) / 10},
-          {"plate", job.plate}});
+          {"plate", job.plate},
+          {"recover", recover.empty() ? nlohmann::json(nullptr) : nlohmann::json(recover)}});
   if (job.status == JobStatus::awaiting_bed_clear) {
     set_bed_clear(job.printer, true);
     start_plate(entry, job.plate, std::nullopt);
   } else if (entry.streaming) {
     record(entry, "resumed", JobStatus::printing, {{"plate", job.plate}});
-    session.resume();
+    session.resume(mode);
   } else {
     // Paused before zipfabd restarted: reopen the port and restore the pause.
-    start_plate(entry, job.plate, resume_point_of(job));
+    start_plate(entry, job.plate, resume_point_of(job), false, mode);
   }
   return {{"job", job_json(entry)}};
 }

@@ -54,6 +54,9 @@ class Daemon : public PrinterSessionListener {
     std::chrono::steady_clock::time_point printing_since{};
     double printing_s = 0;            // time spent printing on the current plate (for the ETA)
     std::optional<std::string> mesh;  // the mesh profile the plates were sliced with ("" none)
+    // The parked printer needs attention (the streamer found its heaters or motors off, or the
+    // head moved): job.resume refuses what does not deal with it.
+    std::optional<printer::PauseAttention> attention;
   };
 
   // Start-up.
@@ -77,13 +80,15 @@ class Daemon : public PrinterSessionListener {
   void wait_for_printer(JobEntry& entry, const std::string& problem);
   std::filesystem::path manifest_of(const JobEntry& entry, int plate) const;
   void start_plate(JobEntry& entry, int plate, std::optional<printer::ResumePoint> resume,
-                   bool cancel_when_parked = false);
+                   bool cancel_when_parked = false,
+                   printer::ResumeMode mode = printer::ResumeMode::normal);
   static printer::ResumePoint resume_point_of(const Job& job);
   JobEntry* active_job(const std::string& printer);
 
   // PrinterSessionListener (event loop thread).
   void on_plate_layer(long long job, int plate, const printer::PrintJobState& state) override;
   void on_plate_paused(long long job, int plate, const printer::PauseEvent& event) override;
+  void on_plate_resumed(long long job, int plate, const printer::ResumeEvent& event) override;
   void on_plate_message(long long job, int plate, const std::string& text) override;
   void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) override;
 

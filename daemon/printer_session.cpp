@@ -30,7 +30,7 @@ class PrinterSession::Observer : public printer::StreamerObserver {
       if (run_.cancel_when_parked) {
         session_.cancel();
       } else {
-        session_.resume();
+        session_.resume(run_.resume_mode);
       }
       return;
     }
@@ -38,6 +38,13 @@ class PrinterSession::Observer : public printer::StreamerObserver {
     const int plate = run_.plate;
     session_.post([this_session = &session_, job, plate, event] {
       this_session->listener_.on_plate_paused(job, plate, event);
+    });
+  }
+  void on_resumed(const printer::ResumeEvent& event) override {
+    const long long job = run_.job;
+    const int plate = run_.plate;
+    session_.post([this_session = &session_, job, plate, event] {
+      this_session->listener_.on_plate_resumed(job, plate, event);
     });
   }
   void on_temperatures(const printer::TemperatureTracker& temperatures) override {
@@ -248,10 +255,10 @@ bool PrinterSession::pause() {
   return true;
 }
 
-bool PrinterSession::resume() {
+bool PrinterSession::resume(printer::ResumeMode mode) {
   std::lock_guard lock(mutex_);
   if (!streamer_) return false;
-  streamer_->resume();
+  streamer_->resume(mode);
   return true;
 }
 

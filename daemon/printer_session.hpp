@@ -35,6 +35,8 @@ struct PlateRun {
   // With resume_point: the operator cancelled the restored pause. Once the printer is found
   // parked the streamer runs the cancel G-code (heaters off) instead of resuming.
   bool cancel_when_parked = false;
+  // With resume_point: how the operator confirmed it (zipfab resume --reheat / --rehome).
+  printer::ResumeMode resume_mode = printer::ResumeMode::normal;
   // Called on the streamer's thread for every acknowledged file line (the progress record).
   std::function<void(std::uint64_t line, int layer, std::uint64_t acked)> on_acked;
 };
@@ -44,7 +46,10 @@ class PrinterSessionListener {
  public:
   virtual ~PrinterSessionListener() = default;
   virtual void on_plate_layer(long long job, int plate, const printer::PrintJobState& state) = 0;
+  // Also again for the same pause when the parked printer needs attention (event.attention).
   virtual void on_plate_paused(long long job, int plate, const printer::PauseEvent& event) = 0;
+  // A resume got past its checks; event.timers_restored is what it sent to restore the timers.
+  virtual void on_plate_resumed(long long job, int plate, const printer::ResumeEvent& event) = 0;
   virtual void on_plate_message(long long job, int plate, const std::string& text) = 0;
   // The plate's print ended (done, cancelled, failed, interrupted); `state.message` says why.
   virtual void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) = 0;
@@ -69,7 +74,7 @@ class PrinterSession {
 
   // Thread-safe requests to the running streamer; false when nothing is streaming.
   bool pause();
-  bool resume();
+  bool resume(printer::ResumeMode mode = printer::ResumeMode::normal);
   bool cancel();
 
   // For printer.status: state, port, firmware, temperatures (thread-safe).

@@ -39,6 +39,9 @@ struct PrintJobState {
   JobState state = JobState::idle;
   PauseReason pause_reason = PauseReason::none;
   std::string message;  // why it ended, failed or paused (one line for the operator)
+  // While paused: what happened to the parked printer that a plain resume must not paper over
+  // (the firmware switched the heaters or motors off, the head was moved); "" when nothing did.
+  std::string attention;
 
   // The last line the firmware acknowledged (executed), in file terms.
   std::uint64_t last_acked_file_line = 0;  // 1-based line of the G-code file; 0: none yet

@@ -66,6 +66,7 @@ StreamerOptions StreamerOptions::from_settings(const profiles::Settings& setting
   options.command_buffer_lines = static_cast<int>(settings.get_int("command_buffer_lines"));
   options.max_line_bytes = static_cast<std::size_t>(settings.get_int("max_line_bytes"));
   options.baud = static_cast<long>(settings.get_int("serial_baud"));
+  options.keepalive_command = settings.get_string("pause_keepalive_gcode");
   options.history_lines =
       std::max<std::size_t>(512, 4 * static_cast<std::size_t>(options.command_buffer_lines));
   return options;
@@ -78,7 +79,9 @@ Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptio
       options_(options),
       observer_(observer),
       protocol_(options.max_line_bytes),
-      host_pause_(settings) {
+      host_pause_(settings),
+      idle_timeout_s_(settings.get_real("idle_timeout_s")),
+      idle_timeout_stops_motors_(settings.get_bool("idle_timeout_stops_motors")) {
   options_.history_lines = std::max<std::size_t>(
       options_.history_lines, 4 * static_cast<std::size_t>(options_.command_buffer_lines) + 16);
 }
@@ -189,7 +192,8 @@ void Streamer::restore_pause(const ResumePoint& point) {
   job_.commands_acked = point.commands_acked ? point.commands_acked : commands;
 }
 
-void Streamer::resume() {
+void Streamer::resume(ResumeMode mode) {
+  want_resume_mode_ = mode;
   want_resume_ = true;
   link_.wake();
 }
@@ -529,6 +533,7 @@ void Streamer::handle_line(const std::string& line) {
   if (settling_ && reply.kind != ReplyKind::temperature) {
     settle_deadline_ = now + settle_quiet_;
   }
+  if (phase_ == Phase::paused && pause_watch_.check_text(line, now)) notify_attention();
   switch (reply.kind) {
     case ReplyKind::ok:
       handle_ok(reply);
@@ -553,7 +558,8 @@ void Streamer::handle_line(const std::string& line) {
       }
       break;
     case ReplyKind::position:
-      if (reply.position && (phase_ == Phase::recording || phase_ == Phase::verifying)) {
+      if (reply.position && (phase_ == Phase::recording || phase_ == Phase::verifying ||
+                             phase_ == Phase::resume_check)) {
         position_ = reply.position;
       }
       break;
@@ -788,23 +794,36 @@ void Streamer::check_timers(Clock::time_point now) {
       }
     }
   }
-  if (phase_ == Phase::paused && !stalled_ && idle()) {
-    if (now >= next_watch_) {
-      next_watch_ = now + seconds(options_.paused_poll_s);
-      bool auto_report =
-          firmware_.capability("AUTOREPORT_TEMP") && options_.autoreport_interval_s > 0;
-      if (!auto_report) queue_.push_back("M105");
-      std::optional<std::string> warning;
-      {
-        std::lock_guard lock(mutex_);
-        warning = temps_.below_target("B", options_.bed_tolerance_c);
-      }
-      if (warning && !bed_warned_) {
-        bed_warned_ = true;
-        message("while paused: the bed " + *warning + ": the part may come loose");
-      }
-    }
+  if (phase_ == Phase::paused && !stalled_ && idle() && now >= next_watch_) watch_pause(now);
+}
+
+void Streamer::watch_pause(Clock::time_point now) {
+  next_watch_ = now + seconds(pause_watch_.keepalive_interval_s(options_.paused_poll_s));
+  // The keep-awake command goes whatever the auto-report: a report does not tell the firmware
+  // that a host is there. Without auto-report, M105 also brings the temperatures to watch.
+  if (!options_.keepalive_command.empty()) queue_.push_back(options_.keepalive_command);
+  bool auto_report = firmware_.capability("AUTOREPORT_TEMP") && options_.autoreport_interval_s > 0;
+  if (!auto_report && command_word(options_.keepalive_command) != "M105") queue_.push_back("M105");
+  bool raised = false;
+  {
+    std::lock_guard lock(mutex_);
+    raised = pause_watch_.check_temperatures(temps_, now);
   }
+  if (raised) notify_attention();
+  if (auto warning = pause_watch_.take_warning()) message(*warning);
+}
+
+void Streamer::notify_attention() {
+  const auto& attention = pause_watch_.attention();
+  if (!attention) return;
+  {
+    std::lock_guard lock(mutex_);
+    job_.attention = attention->message;
+  }
+  set_state(JobState::paused, pause_reason_, attention->message);
+  message("needs attention: " + attention->message);
+  pause_event_.attention = attention;
+  if (observer_) contained("streamer: on_paused", [&] { observer_->on_paused(pause_event_); });
 }
 
 void Streamer::stall(const std::string& why) {
@@ -846,7 +865,7 @@ void Streamer::handle_requests() {
       end_stall();
     } else if (phase_ == Phase::paused) {
       if (stalled_) end_stall();  // silent while parked: the operator answered the pause
-      begin_resume();
+      begin_resume(want_resume_mode_.load());
     } else if (firmware_waits_user_ || prompt_open_) {
       if (firmware_.capability("EMERGENCY_PARSER")) {
         // Unnumbered: the emergency parser acts on it on arrival, even with a full queue.
@@ -925,10 +944,16 @@ void Streamer::advance_phase() {
     case Phase::parking:
       enter_paused();
       return;
-    case Phase::resuming:
+    case Phase::resume_check:
+      check_resume();
+      return;
+    case Phase::resuming: {
       phase_ = Phase::streaming;
       set_state(JobState::printing);
+      ResumeEvent event{resume_mode_, host_pause_.options().restore_timers};
+      if (observer_) contained("streamer: on_resumed", [&] { observer_->on_resumed(event); });
       return;
+    }
     case Phase::cancelling:
       for (auto& command : host_pause_.cancel_commands()) queue_.push_back(command);
       phase_ = Phase::cancel_sequence;
@@ -975,8 +1000,7 @@ void Streamer::verify_parked() {
   // Where the park sequence left the head (firmware_pause_sequence's lift).
   const auto& options = host_pause_.options();
   const auto& recorded = pause_event_.recorded;
-  const double park_z =
-      std::max(recorded.z, std::min(recorded.z + options.lift, options.max_height));
+  const double park_z = host_pause_.park_z(recorded.z);
   constexpr double kTolerance_mm = 0.1;
   bool parked = std::abs(position_->x - options.park_x) <= kTolerance_mm &&
                 std::abs(position_->y - options.park_y) <= kTolerance_mm &&
@@ -996,17 +1020,78 @@ void Streamer::verify_parked() {
 
 void Streamer::enter_paused() {
   phase_ = Phase::paused;
-  bed_warned_ = false;
-  next_watch_ = Clock::now() + seconds(options_.paused_poll_s);
+  const auto& options = host_pause_.options();
+  PauseWatch::Expectations expect;
+  {
+    std::lock_guard lock(mutex_);
+    expect.bed_target_c = temps_.bed().target_c;
+    expect.hotend_target_c = temps_.hotend().target_c;
+  }
+  expect.park_x = options.park_x;
+  expect.park_y = options.park_y;
+  expect.park_z = host_pause_.park_z(pause_event_.recorded.z);
+  expect.idle_timeout_s = idle_timeout_s_;
+  expect.idle_timeout_stops_motors = idle_timeout_stops_motors_;
+  expect.bed_tolerance_c = options_.bed_tolerance_c;
+  pause_watch_.begin(expect);
+  next_watch_ = Clock::now() + seconds(pause_watch_.keepalive_interval_s(options_.paused_poll_s));
+  pause_event_.timers_disarmed = options.disarm_timers;
+  pause_event_.attention.reset();
   pause_event_.last_acked_file_line = job_.last_acked_file_line;
   set_state(JobState::paused, pause_reason_, pause_event_.message);
   if (observer_) contained("streamer: on_paused", [&] { observer_->on_paused(pause_event_); });
 }
 
-void Streamer::begin_resume() {
+void Streamer::begin_resume(ResumeMode mode) {
+  if (const auto& attention = pause_watch_.attention()) {
+    if (auto refusal = attention->refusal(mode)) {
+      message(*refusal);
+      return;  // still paused, still needing attention
+    }
+  }
+  resume_mode_ = mode;
+  if (mode == ResumeMode::rehome) {
+    for (auto& command : host_pause_.rehome_commands(pause_watch_.expectations().park_z))
+      queue_.push_back(command);
+  }
+  // Never onto a moved head: M114 first.
+  position_.reset();
+  position_requests_ = 1;
+  queue_.push_back("M114");
+  phase_ = Phase::resume_check;
+  set_state(JobState::resuming, pause_reason_);
+}
+
+void Streamer::check_resume() {
+  if (!position_known()) return;
+  bool heaters_went_off = false;
+  {
+    std::lock_guard lock(mutex_);  // the last report before the resume counts too
+    heaters_went_off = pause_watch_.check_temperatures(temps_);
+  }
+  const auto& raised = pause_watch_.attention();
+  if ((heaters_went_off && raised && raised->refusal(resume_mode_)) ||
+      pause_watch_.check_position(*position_)) {
+    phase_ = Phase::paused;
+    notify_attention();
+    return;
+  }
+  if (resume_mode_ == ResumeMode::rehome) pause_watch_.position_restored();
+  const auto& attention = pause_watch_.attention();
+  if (attention && attention->heaters_off) {
+    const double bed_c = pause_watch_.expectations().bed_target_c;
+    if (bed_c > 0)
+      for (auto& command : host_pause_.reheat_bed_commands(bed_c)) queue_.push_back(command);
+    pause_watch_.heaters_restored();
+  }
+  pause_watch_.end();
+  pause_event_.attention.reset();
+  {
+    std::lock_guard lock(mutex_);
+    job_.attention.clear();
+  }
   for (auto& command : plan_.resume) queue_.push_back(command);
   phase_ = Phase::resuming;
-  set_state(JobState::resuming, pause_reason_);
 }
 
 void Streamer::begin_cancel() {
@@ -1030,6 +1115,11 @@ void Streamer::begin_cancel() {
     write_line("M108", std::move(entry));
   }
   stalled_ = false;
+  pause_watch_.end();
+  {
+    std::lock_guard lock(mutex_);
+    job_.attention.clear();
+  }
   phase_ = Phase::cancelling;
   set_state(JobState::cancelling);
 }

@@ -20,6 +20,7 @@
 #include "printer/host_pause_modes.hpp"
 #include "printer/line_protocol.hpp"
 #include "printer/link.hpp"
+#include "printer/pause_watch.hpp"
 #include "printer/print_job_state.hpp"
 #include "printer/printer_reply.hpp"
 #include "printer/temperature_tracker.hpp"
@@ -59,19 +60,20 @@ struct StreamerOptions {
   std::size_t max_line_bytes = 96;    // max_line_bytes
   long baud = 115200;                 // serial_baud: for how long bytes take on the wire
 
-  double reply_timeout_s = 6;            // silence (no ok, busy, ...) before an M105 probe
-  double long_command_timeout_s = 1800;  // same while G28/G29/M109/M190/M400/M0/G4 run
-  double probe_timeout_s = 4;            // after each probe
-  int probe_attempts = 2;                // probes before "printer not responding"
-  double connect_timeout_s = 20;         // whole handshake
-  double boot_quiet_s = 1.5;             // a line this quiet counts as a booted printer
-  double resend_quiet_s = 0.05;          // after a Resend: quiet that ends stale replies
-  int max_resend_repeats = 12;           // requests for the same line before the job fails
-  std::size_t history_lines = 512;       // lines kept for re-sending (> any window)
-  int autoreport_interval_s = 2;         // M155 S<n> when the firmware offers it
-  double paused_poll_s = 5;              // M105 while paused without auto-report
-  double bed_tolerance_c = 10;           // paused: warn when the bed falls this far below target
-  bool resume_when_responding = false;   // leave "not responding" by itself when replies return
+  double reply_timeout_s = 6;              // silence (no ok, busy, ...) before an M105 probe
+  double long_command_timeout_s = 1800;    // same while G28/G29/M109/M190/M400/M0/G4 run
+  double probe_timeout_s = 4;              // after each probe
+  int probe_attempts = 2;                  // probes before "printer not responding"
+  double connect_timeout_s = 20;           // whole handshake
+  double boot_quiet_s = 1.5;               // a line this quiet counts as a booted printer
+  double resend_quiet_s = 0.05;            // after a Resend: quiet that ends stale replies
+  int max_resend_repeats = 12;             // requests for the same line before the job fails
+  std::size_t history_lines = 512;         // lines kept for re-sending (> any window)
+  int autoreport_interval_s = 2;           // M155 S<n> when the firmware offers it
+  double paused_poll_s = 5;                // paused: the keep-awake command (and a heater check)
+  std::string keepalive_command = "M105";  // pause_keepalive_gcode, whatever the auto-report
+  double bed_tolerance_c = 10;             // paused: warn when the bed falls this far below target
+  bool resume_when_responding = false;     // leave "not responding" by itself when replies return
 
   // The printer profile's buffer sizes, line limit and baud rate.
   static StreamerOptions from_settings(const profiles::Settings& settings);
@@ -90,6 +92,16 @@ struct PauseEvent {
                                        // last acknowledged line: nothing was in flight)
   double reheat_c = 0;                 // the hotend target the resume waits for (0: profile's)
   bool relative_xyz = false;           // the print was in G91
+  std::vector<std::string> timers_disarmed;  // pause_disarm_gcode, as the park sent it
+  // Set when on_paused comes again for the same pause because the parked printer needs
+  // attention (PrintJobState::attention says the same).
+  std::optional<PauseAttention> attention;
+};
+
+// A resume that got past its checks: the resume sequence ran and the file continues.
+struct ResumeEvent {
+  ResumeMode mode = ResumeMode::normal;
+  std::vector<std::string> timers_restored;  // pause_restore_gcode, as the resume sent it
 };
 
 // A pause journalled by a host that was killed while the printer sat parked: restore_pause()
@@ -108,6 +120,7 @@ class StreamerObserver {
   virtual void on_paused(const PauseEvent& /*event*/) {}
   virtual void on_temperatures(const TemperatureTracker& /*temperatures*/) {}
   virtual void on_message(const std::string& /*text*/) {}
+  virtual void on_resumed(const ResumeEvent& /*event*/) {}
   // Once per acknowledged line of the file, in file order (re-sends and host sequences are not
   // reported), after snapshot() shows it.
   virtual void on_acked(std::uint64_t /*file_line*/, int /*layer*/,
@@ -145,7 +158,10 @@ class Streamer {
   PrintJobState run();
 
   // Thread-safe requests; the streamer acts on them between lines.
-  void resume();  // confirm the mesh / resume a pause / leave "not responding"
+  // Confirm the mesh / resume a pause / leave "not responding". Every resume of a pause first
+  // checks with M114 that the head is still parked. A pause that needs attention refuses a mode
+  // that does not deal with it (PauseAttention::refusal): the streamer says why and stays paused.
+  void resume(ResumeMode mode = ResumeMode::normal);
   void pause();   // manual pause: park as for the mesh
   void cancel();  // stop streaming, run the profile's cancel_gcode
   // Host shutdown while paused: run() returns the state as it is (not final) and nothing more
@@ -187,6 +203,7 @@ class Streamer {
     recording,  // M400 + M114 before a pause
     parking,
     paused,
+    resume_check,  // (rehome,) M114: the head must be at the park position
     resuming,
     cancelling,  // waiting for lines in flight
     cancel_sequence,
@@ -217,7 +234,10 @@ class Streamer {
   void verify_parked();
   // True once M114 has answered; else asks again, or fails the job after the third request.
   bool position_known();
-  void begin_resume();
+  void begin_resume(ResumeMode mode);
+  void check_resume();
+  void watch_pause(std::chrono::steady_clock::time_point now);
+  void notify_attention();
   void begin_cancel();
   void enter_paused();
   void stall(const std::string& why);
@@ -283,10 +303,14 @@ class Streamer {
   std::optional<Position> position_;
   int position_requests_ = 0;
   HostPause::Plan plan_;
+  PauseWatch pause_watch_;
+  ResumeMode resume_mode_ = ResumeMode::normal;
+  double idle_timeout_s_ = 0;               // idle_timeout_s
+  bool idle_timeout_stops_motors_ = false;  // idle_timeout_stops_motors
   Clock::time_point next_watch_{};
-  bool bed_warned_ = false;
 
   std::atomic<bool> want_resume_{false};
+  std::atomic<ResumeMode> want_resume_mode_{ResumeMode::normal};
   std::atomic<bool> want_pause_{false};
   std::atomic<bool> want_cancel_{false};
   std::atomic<bool> want_detach_{false};

@@ -157,7 +157,9 @@ void check_mesh_pause(const PauseRun& result, bool relative_e) {
   // Apart from the pause sequences, exactly the file's commands.
   std::vector<std::string> file_commands;
   for (const auto& entry : numbered_file_commands(trace)) file_commands.push_back(entry.command);
-  std::size_t pause_commands = expected_park.size() + 2 + (resume_end - r + 1);
+  // The park (with M117 and the beep), the M114 that checks the park before the resume, the
+  // resume.
+  std::size_t pause_commands = expected_park.size() + 2 + 1 + (resume_end - r + 1);
   ASSERT_EQ(file_commands.size(), result.gcode.commands.size() + pause_commands);
   std::vector<std::string> without_pause;
   for (std::size_t i = 0; i < trace.size(); ++i) {

@@ -244,6 +244,7 @@ void reattach_and_finish(bool relative_e) {
   const TraceEntry& verify = next();
   EXPECT_EQ(verify.command, "M114");
   EXPECT_GE(numbered[k - 1], a_entries);  // host B's first command
+  EXPECT_EQ(next().command, "M114");      // the resume's own check of the park position
   const TraceEntry& reheat = next();
   EXPECT_EQ(reheat.command, "M109 S210");
   EXPECT_GE(reheat.hotend_c, 209.0);

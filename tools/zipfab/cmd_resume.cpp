@@ -17,6 +17,8 @@ struct ResumeOptions {
   long long job = 0;
   std::string printer;
   bool yes = false;
+  bool reheat = false;  // the printer switched its heaters off while paused
+  bool rehome = false;  // ... or its motors: home X and Y, keep Z, back to park
 };
 
 std::string nothing_to_confirm(const nlohmann::json& job) {
@@ -48,11 +50,20 @@ int resume(const ResumeOptions& options) {
   auto job = get_job(*client, id);
   auto confirm = confirmation_needed(job);
   if (!confirm) throw CommandFailure(exit_failure, nothing_to_confirm(job));
+  const auto& attention = json_member(job, "attention");
+  if (attention.is_string())
+    std::cout << "needs attention: " << attention.get<std::string>() << "\n";
   if (!ask_yes(resume_question(job, *confirm), options.yes)) {
     std::cout << "not confirmed; nothing sent\n";
     return exit_failure;
   }
-  auto result = client->call("job.resume", {{"job", id}, {"confirm", *confirm}});
+  nlohmann::json params = {{"job", id}, {"confirm", *confirm}};
+  if (options.rehome) {
+    params["recover"] = "rehome";
+  } else if (options.reheat) {
+    params["recover"] = "reheat";
+  }
+  auto result = client->call("job.resume", params);
   const auto& after = json_member(result, "job");
   std::string status =
       after.is_object() ? json_text(after, "status") : json_text(get_job(*client, id), "status");
@@ -70,6 +81,12 @@ void add_resume_command(CLI::App& app, CommandBody& body) {
       ->check(CLI::PositiveNumber);
   command->add_option("--printer", options->printer, "The job waiting on this printer");
   command->add_flag("-y,--yes", options->yes, "Do not ask (the question is still printed)");
+  command->add_flag("--reheat", options->reheat,
+                    "The printer switched its heaters off while paused: reheat the bed and the "
+                    "hotend before going on");
+  command->add_flag("--rehome", options->rehome,
+                    "Its motors went off or the head moved: home X and Y (pause_rehome_gcode), "
+                    "keep Z, check the park position, reheat, go on");
   add_socket_option(command, options->socket);
   command->callback([options, &body] {
     body = [options] { return run_daemon_command([&] { return resume(*options); }); };

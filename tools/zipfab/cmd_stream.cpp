@@ -251,6 +251,23 @@ int run_stream(const StreamOptions& options) {
         }
         continue;
       }
+      if (pause.attention) {
+        // Never a blind resume: --yes does not answer this one.
+        const bool rehome = pause.attention->position_lost;
+        std::cerr << "zipfab: needs attention: " << pause.attention->message << "\n";
+        if (options.yes) {
+          std::cerr << "zipfab: not resuming without the operator (--yes does not answer this)\n";
+          streamer.cancel();
+          cancelled = true;
+        } else if (ask(rehome ? "Home X and Y, return to park, reheat and resume?"
+                              : "Reheat the bed and the hotend and resume?") == Answer::yes) {
+          streamer.resume(rehome ? printer::ResumeMode::rehome : printer::ResumeMode::reheat);
+        } else {
+          streamer.cancel();
+          cancelled = true;
+        }
+        continue;
+      }
       std::cerr << fmt::format(
           "zipfab: paused at layer {} (Z {:.3f}), nozzle parked; recorded X {:.3f} Y {:.3f} Z "
           "{:.3f} E {:.5f}\n  {}\n",

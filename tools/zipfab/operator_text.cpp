@@ -201,6 +201,8 @@ std::string waiting_text(const Json& job, const std::string& mesh) {
   auto confirm = confirmation_needed(job);
   if (!confirm) return {};
   long long plate = std::max(1LL, integer(job, "plate"));
+  if (std::string attention = text(job, "attention"); !attention.empty())
+    return "paused, needs attention: " + attention;
   std::string mesh_words = mesh.empty() ? "the mesh" : "the mesh " + mesh;
   if (*confirm == "mesh-placed") {
     return fmt::format("paused: lay {} over plate {} and pull it taut — run `zipfab resume`",
@@ -341,6 +343,8 @@ std::string event_words(const Json& event) {
     }
     std::string message = text(event, "message");
     if (text(event, "reason") != "mesh" && !message.empty()) out += ": " + message;
+    if (std::string attention = text(event, "attention"); !attention.empty())
+      out += "; needs attention: " + attention;
     return out;
   }
   if (type == "requested") {
