@@ -74,14 +74,12 @@ void ToothChain::check_curvature(const CurvatureLimits& limits, const Design& de
     const std::string allowed =
         is_twist ? fmt::format("{:.4f} rad/mm ({:.2f}°/mm)", limit, limit * 180 / 3.14159265358979)
                  : fmt::format("{:.4f} /mm (radius {:.1f} mm)", limit, 1 / limit);
-    throw DesignError(
-        fmt::format("{}: {} {} at arc length {:.1f} mm of {:.1f} mm exceeds the limit of {} (pitch "
-                    "{} mm, width {} mm, "
-                    "height {} mm, tolerance {} mm): {}; teeth would penetrate their neighbours' "
-                    "socket walls there. "
-                    "Ease the curve near that control point, or split the design there.",
-                    design.point_location(k), what, shown, s, frames_->length(), allowed, t.name(),
-                    t.pitch(), t.params().width, t.params().height, t.tolerance(), shown));
+    throw DesignError(fmt::format(
+        "{}: {} {} at arc length {:.1f} mm of {:.1f} mm exceeds the limit of {} ({}: pitch {} mm, "
+        "width {} mm, height {} mm, tolerance {} mm); teeth would penetrate their neighbours' "
+        "socket walls there. Ease the curve near that control point, or split the design there.",
+        design.point_location(k), what, shown, s, frames_->length(), allowed, t.name(), t.pitch(),
+        t.params().width, t.params().height, t.tolerance()));
   };
   for (const auto& f : frames_->samples()) {
     if (f.s < occupied_begin_ || f.s > occupied_end_) continue;

@@ -143,6 +143,14 @@ TEST(DesignPipeline, OverTheCurvatureLimitFailsNamingTheArcLength) {
     EXPECT_THAT(error.what(), HasSubstr("spline.control_points["));
     EXPECT_THAT(error.what(), HasSubstr("at arc length"));
     EXPECT_THAT(error.what(), HasSubstr("exceeds the limit"));
+    // The template and its sizes, each value after its own name.
+    EXPECT_THAT(error.what(),
+                ::testing::ContainsRegex(
+                    "^tight\\.yaml:[0-9]+: spline\\.control_points\\[[0-9]\\]: bending in the "
+                    "zipper plane [0-9.]+ /mm \\(radius [0-9.]+ mm\\) at arc length [0-9.]+ mm of "
+                    "[0-9.]+ mm exceeds the limit of [0-9.]+ /mm \\(radius [0-9.]+ mm\\) "
+                    "\\(revolute-a: pitch 10 mm, width 24 mm, height 6 mm, tolerance 0\\.8 mm\\); "
+                    "teeth would penetrate"));
   }
 }
 

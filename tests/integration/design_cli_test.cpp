@@ -59,7 +59,7 @@ TEST(DesignCli, BadDesignsExitTwoWithTheKeyAndNoOutput) {
   };
   const std::string head = "zipfab: 1\nkind: structcurve\nname: bad\n";
   const std::string profiles = "printer: prusa-mk4\nmaterial: pla\nmesh: fiberglass-screen-0.3\n";
-  const std::vector<Case> cases = {
+  std::vector<Case> cases = {
       {"points",
        head +
            "spline:\n  control_points: [[0,0,0],[10,0,0],[20,0,0]]\n  theta_deg: [0, 0, 0]\n"
@@ -79,6 +79,15 @@ TEST(DesignCli, BadDesignsExitTwoWithTheKeyAndNoOutput) {
            profiles,
        "revolute-z"},
   };
+  // A bend tighter than the template allows: the template and its sizes, each after its name.
+  cases.push_back({"curvature",
+                   head +
+                       "spline:\n  control_points: [[0,0,0],[20,0,0],[40,0,20],[40,0,160]]\n"
+                       "  theta_deg: [0, 0, 0, 0]\ntemplate: revolute-a\n"
+                       "tooth: {pitch: 10, width: 24, height: 6}\ntolerance: 0.8\n" +
+                       profiles,
+                   "(revolute-a: pitch 10 mm, width 24 mm, height 6 mm, tolerance 0.8 mm); teeth "
+                   "would penetrate"});
   for (const auto& c : cases) {
     auto file = dir / (c.name + ".yaml");
     std::ofstream(file) << c.text;
