@@ -23,6 +23,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
 find_package(GTest REQUIRED)
+find_package(CGAL REQUIRED)                  # CGAL::CGAL, only in geometry/cgal/ (see there)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # Eigen3::Eigen; NO_MODULE: not CGAL's FindEigen3
 
 # Headers are included from the repository root: #include "geometry/mesh.hpp".
 include_directories(${CMAKE_SOURCE_DIR})

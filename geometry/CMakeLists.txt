@@ -1,3 +1,15 @@
-file(GLOB ZIPFAB_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(zipfab_geometry STATIC ${ZIPFAB_GEOMETRY_SOURCES})
-target_link_libraries(zipfab_geometry PUBLIC zipfab_profiles PkgConfig::CLIPPER)
+# Every .cpp of geometry/ and of its kind folders, except geometry/cgal/ (below).
+file(GLOB_RECURSE ZIPFAB_GEOMETRY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER ZIPFAB_GEOMETRY_SOURCES EXCLUDE REGEX "/geometry/cgal/")
+
+# The translation units that include CGAL, in an object library of their own: CGAL's compile
+# options (-frounding-math) and its compile time (about 30 s a file) stay there, behind headers
+# that name only zipfab's types. zipfab_geometry takes their objects and links CGAL's libraries.
+file(GLOB ZIPFAB_GEOMETRY_CGAL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cgal/*.cpp)
+add_library(zipfab_geometry_cgal OBJECT ${ZIPFAB_GEOMETRY_CGAL_SOURCES})
+target_link_libraries(zipfab_geometry_cgal PRIVATE CGAL::CGAL zipfab_profiles PkgConfig::CLIPPER)
+
+add_library(zipfab_geometry STATIC ${ZIPFAB_GEOMETRY_SOURCES}
+                                   $<TARGET_OBJECTS:zipfab_geometry_cgal>)
+target_link_libraries(zipfab_geometry PUBLIC zipfab_profiles PkgConfig::CLIPPER
+                                      PRIVATE Eigen3::Eigen $<LINK_ONLY:CGAL::CGAL>)
