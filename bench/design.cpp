@@ -57,7 +57,7 @@ int run_bench(int argc, char** argv) {
     bytes = 0;
     for (const auto& plate : pipeline.plates()) {
       std::ostringstream out;
-      writer.write(geometry::PlateSlicer::slice(pipeline, plate, settings), out);
+      writer.write(geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings), out);
       bytes += out.str().size();
     }
     plates_s.push_back(to_plates);

@@ -91,7 +91,7 @@ std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
   for (auto& plate_json : manifest["plates"]) {
     const int number = plate_json["number"];
     const auto& plate = pipeline.plates()[static_cast<std::size_t>(number - 1)];
-    const auto stack = geometry::PlateSlicer::slice(pipeline, plate, settings);
+    const auto stack = geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings);
     const std::string stl_sha = printer::Sha256::file_hex(out.path(plate_stem(number) + ".stl"));
     plates.push_back(write_plate(out, number, stack, settings, stl_sha));
     plate_json["gcode"] = plate_stem(number) + ".gcode";

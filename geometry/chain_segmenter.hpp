@@ -4,15 +4,10 @@
 
 #include <vector>
 
+#include "geometry/bed_fit.hpp"
 #include "geometry/chain_flattening.hpp"
 
 namespace zipfab::geometry {
-
-// The usable bed: the profile's bed minus its margins.
-struct BedArea {
-  double width = 0;
-  double depth = 0;
-};
 
 struct Segment {
   int number = 0;          // 1-based, in assembly order (by first tooth)
@@ -22,14 +17,6 @@ struct Segment {
   Polygons2 mesh_area;     // the mesh strip under its feet, flat coordinates
   int first() const { return teeth.front(); }
   int last() const { return teeth.back(); }
-};
-
-// A segment's outline turned to fit the bed: rotate by `angle` about the origin, the result's
-// box is `width` × `depth`.
-struct Fit {
-  bool fits = false;
-  double angle = 0;
-  double width = 0, depth = 0;
 };
 
 class ChainSegmenter {
@@ -46,10 +33,6 @@ class ChainSegmenter {
 
   static bool self_intersects(const FlatChain& flat, const std::vector<int>& teeth,
                               double tolerance);
-  // The smallest box (by area) among the hull-edge directions that fit the bed; fits = false
-  // when none does.
-  static Fit fit(const std::vector<Point2>& points, BedArea bed);
-  static std::vector<Point2> convex_hull(std::vector<Point2> points);
 };
 
 }  // namespace zipfab::geometry

@@ -5,20 +5,14 @@
 #include <string>
 #include <vector>
 
+#include "geometry/design_error.hpp"
 #include "geometry/triangle_mesh.hpp"
-#include "profiles/input_error.hpp"
 
 namespace zipfab::profiles {
 class ProfileLoader;
 }
 
 namespace zipfab::geometry {
-
-// A problem with a design file or with what it asks for (curve, template, profiles).
-class DesignError : public InputError {
- public:
-  using InputError::InputError;
-};
 
 // Tooth size; unset values take the template's defaults.
 struct ToothSize {

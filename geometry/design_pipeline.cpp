@@ -101,28 +101,17 @@ void DesignPipeline::run() {
   // Segments as long as fit give diagonal strips, one per plate; shorter ones may share plates.
   // Try caps from the longest fit down to half of it and keep the fewest plates (then the
   // fewest segments).
-  auto outlines_of = [&](const std::vector<Segment>& segments) {
-    std::vector<std::vector<Point2>> outlines;
-    for (const auto& segment : segments) {
-      std::vector<Point2> points;
-      for (int i : segment.teeth)
-        for (const auto& polygon : flat_->teeth()[i].footprint())
-          points.insert(points.end(), polygon.begin(), polygon.end());
-      for (const auto& polygon : segment.mesh_area)
-        points.insert(points.end(), polygon.begin(), polygon.end());
-      outlines.push_back(std::move(points));
-    }
-    return outlines;
-  };
   try {
     const int longest = ChainSegmenter::longest_fit(*flat_, bed_);
     bool first = true;
     for (int cap = longest; cap >= std::max(1, (longest + 1) / 2); --cap) {
       auto segments = ChainSegmenter::segment(*flat_, bed_, template_->tolerance(), cap);
-      auto plates = PlatePacker::pack(outlines_of(segments), bed_, margin_, options_.segment_gap);
+      auto items = plate_items(segments);
+      auto plates = PlatePacker::pack(items, bed_, margin_, options_.segment_gap);
       if (first || plates.size() < plates_.size() ||
           (plates.size() == plates_.size() && segments.size() < segments_.size())) {
         segments_ = std::move(segments);
+        items_ = std::move(items);
         plates_ = std::move(plates);
         first = false;
       }
@@ -144,18 +133,46 @@ static void add_tooth(TriangleMesh& mesh, const FlatTooth& tooth,
   }
 }
 
+std::vector<PlateItem> DesignPipeline::plate_items(const std::vector<Segment>& segments) const {
+  const double p = template_->pitch();
+  std::vector<PlateItem> items;
+  items.reserve(segments.size());
+  for (const auto& s : segments) {
+    PlateItem item;
+    for (int i : s.teeth) {
+      const FlatTooth& tooth = flat_->teeth()[static_cast<std::size_t>(i)];
+      // The number sits on the foot, over the mesh strip side of the tooth.
+      const double v = (tooth.chain == 0 ? 1 : -1) *
+                       (template_->mesh_band_inner() + template_->mesh_band_outer()) / 2;
+      item.pieces.push_back(
+          {tooth.footprint(), flat_->map({tooth.index * p + 0.5 * p, v}), std::to_string(i + 1)});
+    }
+    item.mesh_area = s.mesh_area;
+    item.label = fmt::format("S{} · chain {} · teeth {}–{}", s.number, s.chain == 0 ? "A" : "B",
+                             s.first() + 1, s.last() + 1);
+    item.style = s.chain;
+    items.push_back(std::move(item));
+  }
+  return items;
+}
+
 TriangleMesh DesignPipeline::plate_mesh(const Plate& plate) const {
   TriangleMesh mesh(plate_stem(plate.number) + ".stl");
   for (const auto& placement : plate.placements)
-    for (int i : segments_[placement.segment].teeth)
+    for (int i : segments_[placement.item].teeth)
       add_tooth(mesh, flat_->teeth()[i], template_->slabs(), placement.transform);
   return mesh;
 }
 
-TriangleMesh DesignPipeline::tooth_mesh(int index, const Rigid2& transform) const {
-  TriangleMesh mesh;
-  add_tooth(mesh, flat_->teeth()[static_cast<std::size_t>(index)], template_->slabs(), transform);
-  return mesh;
+std::vector<TriangleMesh> DesignPipeline::plate_parts(const Plate& plate) const {
+  std::vector<TriangleMesh> parts;
+  for (const auto& placement : plate.placements)
+    for (int i : segments_[placement.item].teeth) {
+      TriangleMesh& mesh =
+          parts.emplace_back(fmt::format("{} tooth {}", plate_stem(plate.number), i + 1));
+      add_tooth(mesh, flat_->teeth()[i], template_->slabs(), placement.transform);
+    }
+  return parts;
 }
 
 TriangleMesh DesignPipeline::assembled_mesh() const {
@@ -163,18 +180,11 @@ TriangleMesh DesignPipeline::assembled_mesh() const {
 }
 
 std::string DesignPipeline::layout_svg() const {
-  std::vector<Polygons2> outlines;
-  std::vector<Point2> labels;
-  const double p = template_->pitch();
-  for (const auto& tooth : flat_->teeth()) {
-    outlines.push_back(tooth.footprint());
-    // The label sits on the foot, over the mesh strip side of the tooth.
-    const double v = (tooth.chain == 0 ? 1 : -1) *
-                     (template_->mesh_band_inner() + template_->mesh_band_outer()) / 2;
-    labels.push_back(flat_->map({tooth.index * p + 0.5 * p, v}));
-  }
-  return LayoutSvg::render(design_.name, plates_, segments_, outlines, labels,
-                           {bed_width_, bed_depth_, margin_});
+  const LayoutText text{
+      design_.name, fmt::format("{} segments", segments_.size()),
+      "yellow: lay the mesh here after the lower layers; numbers: assembly order (zip tooth 1, 2, "
+      "3, … each swings in about its pivot)"};
+  return LayoutSvg::render(text, plates_, items_, {bed_width_, bed_depth_, margin_});
 }
 
 nlohmann::json DesignPipeline::manifest() const {
@@ -228,7 +238,7 @@ nlohmann::json DesignPipeline::manifest() const {
                     {"limit_twist", round6(limits_.twist)}};
   std::vector<int> plate_of(segments_.size(), 0);
   for (const auto& plate : plates_)
-    for (const auto& placement : plate.placements) plate_of[placement.segment] = plate.number;
+    for (const auto& placement : plate.placements) plate_of[placement.item] = plate.number;
   json segs = json::array();
   for (std::size_t k = 0; k < segments_.size(); ++k) {
     const auto& s = segments_[k];
@@ -245,7 +255,7 @@ nlohmann::json DesignPipeline::manifest() const {
     json ps = json::array();
     Box2 box;
     for (const auto& placement : plate.placements) {
-      ps.push_back(segments_[placement.segment].number);
+      ps.push_back(segments_[placement.item].number);
       box.add(placement.box);
     }
     plates.push_back({{"number", plate.number},
@@ -308,7 +318,7 @@ std::string DesignPipeline::summary() const {
   }
   std::vector<int> plate_of(segments_.size(), 0);
   for (const auto& plate : plates_)
-    for (const auto& placement : plate.placements) plate_of[placement.segment] = plate.number;
+    for (const auto& placement : plate.placements) plate_of[placement.item] = plate.number;
   out += fmt::format("  {} segment{} on {} plate{} ({:.0f} × {:.0f} mm bed, {:g} mm margins):\n",
                      segments_.size(), segments_.size() == 1 ? "" : "s", plates_.size(),
                      plates_.size() == 1 ? "" : "s", bed_width_, bed_depth_, margin_);

@@ -55,10 +55,12 @@ class DesignPipeline {
   // Seconds per stage, in order, for the bench.
   const std::vector<std::pair<std::string, double>>& timings() const { return timings_; }
 
+  // The segments as items to pack and draw: every tooth numbered, the mesh strip, the label.
+  std::vector<PlateItem> plate_items(const std::vector<Segment>& segments) const;
   // The printed teeth of a plate as closed shells in bed coordinates (bottom face at Z 0).
   TriangleMesh plate_mesh(const Plate& plate) const;
-  // One printed tooth (flat-chain index) moved by `transform` onto the bed.
-  TriangleMesh tooth_mesh(int index, const Rigid2& transform) const;
+  // The same teeth one mesh each, in print order, named "plate-<n> tooth <i>".
+  std::vector<TriangleMesh> plate_parts(const Plate& plate) const;
   TriangleMesh assembled_mesh() const;
   std::string layout_svg() const;
   nlohmann::json manifest() const;
@@ -85,6 +87,7 @@ class DesignPipeline {
   std::unique_ptr<ToothChain> chain_;
   std::unique_ptr<FlatChain> flat_;
   std::vector<Segment> segments_;
+  std::vector<PlateItem> items_;  // one per segment
   std::vector<Plate> plates_;
   std::vector<std::pair<std::string, double>> timings_;
 };

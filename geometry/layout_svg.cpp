@@ -38,10 +38,8 @@ std::string escape(const std::string& text) {
 
 }  // namespace
 
-std::string LayoutSvg::render(const std::string& title, const std::vector<Plate>& plates,
-                              const std::vector<Segment>& segments,
-                              const std::vector<Polygons2>& teeth,
-                              const std::vector<Point2>& labels, SvgBed bed) {
+std::string LayoutSvg::render(const LayoutText& text, const std::vector<Plate>& plates,
+                              const std::vector<PlateItem>& items, SvgBed bed) {
   const double spacing = 30, header = 24;
   const double total_w = plates.size() * (bed.width + spacing) + spacing;
   const double total_h = bed.depth + header + 2 * spacing;
@@ -51,12 +49,13 @@ std::string LayoutSvg::render(const std::string& title, const std::vector<Plate>
       "viewBox=\"0 0 {0:.1f} "
       "{1:.1f}\" font-family=\"sans-serif\">\n"
       "<title>{2}</title>\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-      total_w, total_h, escape(title));
-  out += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"7\">{}: {} plate{}, {} segments</text>\n",
-      spacing, 14.0, escape(title), plates.size(), plates.size() == 1 ? "" : "s", segments.size());
-  const char* fill[2] = {"#e8a0a0", "#a0b8e8"};
-  const char* stroke[2] = {"#902020", "#203c90"};
+      total_w, total_h, escape(text.title));
+  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"7\">{}: {} plate{}, {}</text>\n",
+                     spacing, 14.0, escape(text.title), plates.size(),
+                     plates.size() == 1 ? "" : "s", escape(text.caption));
+  // Colour groups: the first two are a StructCurve's chains A and B.
+  const char* fill[3] = {"#e8a0a0", "#a0b8e8", "#a8d8a8"};
+  const char* stroke[3] = {"#902020", "#203c90", "#206020"};
   for (std::size_t k = 0; k < plates.size(); ++k) {
     const Plate& plate = plates[k];
     const double x0 = spacing + k * (bed.width + spacing);
@@ -76,41 +75,38 @@ std::string LayoutSvg::render(const std::string& title, const std::vector<Plate>
         fmt::format("<text x=\"0\" y=\"-4\" font-size=\"7\" font-weight=\"bold\">plate {}</text>\n",
                     plate.number);
     for (const auto& placement : plate.placements) {
-      const Segment& s = segments[placement.segment];
-      for (int i : s.teeth)
+      const PlateItem& item = items[static_cast<std::size_t>(placement.item)];
+      const int style = item.style % 3;
+      for (const auto& piece : item.pieces)
         out += fmt::format(
             "<path d=\"{}\" fill=\"{}\" stroke=\"{}\" stroke-width=\"0.2\" "
             "fill-rule=\"nonzero\"/>\n",
-            path_data(teeth[i], placement.transform, bed.depth, 0), fill[s.chain], stroke[s.chain]);
-      for (int i : s.teeth) {
-        const Point2 p = placement.transform.apply(labels[i]);
+            path_data(piece.outline, placement.transform, bed.depth, 0), fill[style],
+            stroke[style]);
+      for (const auto& piece : item.pieces) {
+        const Point2 p = placement.transform.apply(piece.label_at);
         out += fmt::format(
             "<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"3\" text-anchor=\"middle\" "
             "dominant-baseline=\"middle\">{}</text>\n",
-            p.x, bed.depth - p.y, i + 1);
+            p.x, bed.depth - p.y, escape(piece.label));
       }
-      // The mesh strip over the feet, drawn over them: that is where the operator lays it.
-      out += fmt::format(
-          "<path d=\"{}\" fill=\"#ffd400\" fill-opacity=\"0.35\" stroke=\"#b08c00\" "
-          "stroke-width=\"0.3\" "
-          "stroke-dasharray=\"1.5 1\"/>\n",
-          path_data(s.mesh_area, placement.transform, bed.depth, 0));
+      // The mesh area over the outlines, drawn over them: that is where the operator lays it.
+      if (!item.mesh_area.empty())
+        out += fmt::format(
+            "<path d=\"{}\" fill=\"#ffd400\" fill-opacity=\"0.35\" stroke=\"#b08c00\" "
+            "stroke-width=\"0.3\" "
+            "stroke-dasharray=\"1.5 1\"/>\n",
+            path_data(item.mesh_area, placement.transform, bed.depth, 0));
       const Box2& b = placement.box;
       out += fmt::format(
-          "<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"4.5\" fill=\"{}\" font-weight=\"bold\">S{} "
-          "· chain {} · teeth "
-          "{}–{}</text>\n",
-          b.min_x, bed.depth - b.max_y - 1.5, stroke[s.chain], s.number, s.chain == 0 ? "A" : "B",
-          s.first() + 1, s.last() + 1);
+          "<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"4.5\" fill=\"{}\" "
+          "font-weight=\"bold\">{}</text>\n",
+          b.min_x, bed.depth - b.max_y - 1.5, stroke[style], escape(item.label));
     }
     out += "</g>\n";
   }
-  out += fmt::format(
-      "<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"4\" fill=\"#555\">yellow: lay the mesh here "
-      "after the lower "
-      "layers; numbers: assembly order (zip tooth 1, 2, 3, … each swings in about its "
-      "pivot)</text>\n",
-      spacing, total_h - 8);
+  out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"4\" fill=\"#555\">{}</text>\n",
+                     spacing, total_h - 8, escape(text.legend));
   out += "</svg>\n";
   return out;
 }

@@ -11,7 +11,7 @@ namespace zipfab::geometry {
 namespace {
 
 struct Item {
-  int segment = 0;
+  int index = 0;
   Rigid2 turn;  // flat -> box at the origin, width along x
   double width = 0, depth = 0;
 };
@@ -28,14 +28,19 @@ struct Bin {
 
 }  // namespace
 
-std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& outlines, BedArea bed,
+std::vector<Plate> PlatePacker::pack(const std::vector<PlateItem>& plate_items, BedArea bed,
                                      double margin, double gap) {
   std::vector<Item> items;
-  for (std::size_t k = 0; k < outlines.size(); ++k) {
-    const Fit f = ChainSegmenter::fit(outlines[k], bed);
-    if (!f.fits) throw DesignError(fmt::format("segment {} does not fit the bed", k + 1));
+  for (std::size_t k = 0; k < plate_items.size(); ++k) {
+    const std::vector<Point2> outline = plate_items[k].extent();
+    const Fit f = BedFit::fit(outline, bed);
+    if (!f.fits)
+      throw DesignError(fmt::format(
+          "{} does not fit the bed ({:.0f} × {:.0f} mm after margins)",
+          plate_items[k].label.empty() ? fmt::format("item {}", k + 1) : plate_items[k].label,
+          bed.width, bed.depth));
     Item item;
-    item.segment = static_cast<int>(k);
+    item.index = static_cast<int>(k);
     // Lie long side along the bed's longer side when that fits: shelves stay shallow.
     double angle = f.angle;
     double w = f.width, d = f.depth;
@@ -47,7 +52,7 @@ std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& out
     }
     Rigid2 rotate{std::cos(angle), std::sin(angle), 0, 0};
     Box2 box;
-    for (const auto& p : outlines[k]) box.add(rotate.apply(p));
+    for (const auto& p : outline) box.add(rotate.apply(p));
     rotate.tx = -box.min_x;
     rotate.ty = -box.min_y;
     item.turn = rotate;
@@ -74,7 +79,7 @@ std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& out
         for (auto& shelf : bin.shelves)
           if (it.depth <= shelf.depth + 1e-9 && shelf.x + it.width <= bed.width + 1e-9) {
             Placement p;
-            p.segment = it.segment;
+            p.item = it.index;
             p.transform = it.turn.then(Rigid2::translation(margin + shelf.x, margin + shelf.y));
             p.box = {margin + shelf.x, margin + shelf.y, margin + shelf.x + it.width,
                      margin + shelf.y + it.depth, false};
@@ -90,7 +95,7 @@ std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& out
           bin.used_depth = y + it.depth;
           auto& shelf = bin.shelves.back();
           Placement p;
-          p.segment = it.segment;
+          p.item = it.index;
           p.transform = it.turn.then(Rigid2::translation(margin, margin + y));
           p.box = {margin, margin + y, margin + it.width, margin + y + it.depth, false};
           bin.plate.placements.push_back(p);
@@ -105,7 +110,7 @@ std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& out
       bin.shelves.push_back({0, item.depth, item.width + gap});
       bin.used_depth = item.depth;
       Placement p;
-      p.segment = item.segment;
+      p.item = item.index;
       p.transform = item.turn.then(Rigid2::translation(margin, margin));
       p.box = {margin, margin, margin + item.width, margin + item.depth, false};
       bin.plate.placements.push_back(p);
@@ -116,7 +121,7 @@ std::vector<Plate> PlatePacker::pack(const std::vector<std::vector<Point2>>& out
   for (auto& bin : bins) {
     bin.plate.number = static_cast<int>(plates.size() + 1);
     std::sort(bin.plate.placements.begin(), bin.plate.placements.end(),
-              [](const Placement& a, const Placement& b) { return a.segment < b.segment; });
+              [](const Placement& a, const Placement& b) { return a.item < b.item; });
     plates.push_back(std::move(bin.plate));
   }
   return plates;

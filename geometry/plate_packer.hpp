@@ -1,15 +1,17 @@
-// PlatePacker: segments placed on as few plates (bed-sized prints) as it can, each turned to its
+// PlatePacker: items placed on as few plates (bed- or sheet-sized) as it can, each turned to its
 // smallest fitting box and then shelf-packed, 90° turns allowed.
 #pragma once
 
 #include <vector>
 
-#include "geometry/chain_segmenter.hpp"
+#include "geometry/bed_fit.hpp"
+#include "geometry/design_error.hpp"
+#include "geometry/plate_item.hpp"
 
 namespace zipfab::geometry {
 
 struct Placement {
-  int segment = 0;   // index into the segments
+  int item = 0;      // index into the items
   Rigid2 transform;  // flat layout -> bed coordinates (mm, with the margins)
   Box2 box;          // on the bed
 };
@@ -21,11 +23,11 @@ struct Plate {
 
 class PlatePacker {
  public:
-  // `outlines[k]`: every point of segment k (teeth and mesh strip), flat coordinates.
-  // Segments keep `gap` mm between their boxes; the bed's usable area starts at
-  // (margin, margin). First-fit decreasing by height onto shelves.
-  static std::vector<Plate> pack(const std::vector<std::vector<Point2>>& outlines, BedArea bed,
-                                 double margin, double gap);
+  // Items keep `gap` mm between their boxes; the bed's usable area starts at (margin, margin).
+  // First-fit decreasing by depth onto shelves; placements in item order. DesignError naming
+  // the item's label when one does not fit even alone.
+  static std::vector<Plate> pack(const std::vector<PlateItem>& items, BedArea bed, double margin,
+                                 double gap);
 };
 
 }  // namespace zipfab::geometry

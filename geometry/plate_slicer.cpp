@@ -5,41 +5,37 @@
 #include <algorithm>
 
 #include "geometry/mesh_check.hpp"
-#include "geometry/prism_builder.hpp"
 #include "geometry/slicer.hpp"
 
 namespace zipfab::geometry {
 
-LayerStack PlateSlicer::slice(const DesignPipeline& pipeline, const Plate& plate,
+LayerStack PlateSlicer::slice(const std::vector<TriangleMesh>& parts,
                               const profiles::Settings& settings) {
   const bool embed = settings.get_bool("mesh_embed");
   LayerStack merged;
   bool first = true;
-  for (const auto& placement : plate.placements)
-    for (int i : pipeline.segments()[placement.segment].teeth) {
-      TriangleMesh mesh = pipeline.tooth_mesh(i, placement.transform);
-      mesh.set_source(fmt::format("{} tooth {}", DesignPipeline::plate_stem(plate.number), i + 1));
-      LayerStack stack = Slicer::slice(mesh, settings, embed);
-      if (first) {
-        merged = std::move(stack);
-        first = false;
-        continue;
-      }
-      if (stack.layers.size() != merged.layers.size())
-        throw MeshError(fmt::format("{}: tooth {} has {} layers, the plate {}", mesh.source(),
-                                    i + 1, stack.layers.size(), merged.layers.size()));
-      for (std::size_t k = 0; k < stack.layers.size(); ++k) {
-        auto& to = merged.layers[k].paths;
-        auto& from = stack.layers[k].paths;
-        to.insert(to.end(), std::make_move_iterator(from.begin()),
-                  std::make_move_iterator(from.end()));
-      }
-      auto& box = merged.part_box;
-      const auto& b = stack.part_box;
-      box.min_x = std::min(box.min_x, b.min_x), box.min_y = std::min(box.min_y, b.min_y);
-      box.max_x = std::max(box.max_x, b.max_x), box.max_y = std::max(box.max_y, b.max_y);
-      box.max_z = std::max(box.max_z, b.max_z);
+  for (const auto& mesh : parts) {
+    LayerStack stack = Slicer::slice(mesh, settings, embed);
+    if (first) {
+      merged = std::move(stack);
+      first = false;
+      continue;
     }
+    if (stack.layers.size() != merged.layers.size())
+      throw MeshError(fmt::format("{} has {} layers, the plate {}", mesh.source(),
+                                  stack.layers.size(), merged.layers.size()));
+    for (std::size_t k = 0; k < stack.layers.size(); ++k) {
+      auto& to = merged.layers[k].paths;
+      auto& from = stack.layers[k].paths;
+      to.insert(to.end(), std::make_move_iterator(from.begin()),
+                std::make_move_iterator(from.end()));
+    }
+    auto& box = merged.part_box;
+    const auto& b = stack.part_box;
+    box.min_x = std::min(box.min_x, b.min_x), box.min_y = std::min(box.min_y, b.min_y);
+    box.max_x = std::max(box.max_x, b.max_x), box.max_y = std::max(box.max_y, b.max_y);
+    box.max_z = std::max(box.max_z, b.max_z);
+  }
   return merged;
 }
 

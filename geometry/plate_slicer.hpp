@@ -1,18 +1,22 @@
-// PlateSlicer: one plate of a design as one print: every tooth cut by the Slicer (mesh rules,
-// one mesh pause) and the layers merged in segment order.
+// PlateSlicer: one plate as one print: each part (a tooth, a connector) sliced on its own with
+// the plate's settings and the layers merged in part order.
 #pragma once
 
-#include "geometry/design_pipeline.hpp"
+#include <vector>
+
 #include "geometry/toolpath.hpp"
+#include "geometry/triangle_mesh.hpp"
+#include "profiles/settings.hpp"
 
 namespace zipfab::geometry {
 
 class PlateSlicer {
  public:
-  // `settings` should have center_part false (plates are laid out in bed coordinates). Teeth are
-  // sliced one by one and, per layer, follow each other along their segments, segments in plate
-  // order: the print goes down the chain instead of hopping between teeth nearest-first.
-  static LayerStack slice(const DesignPipeline& pipeline, const Plate& plate,
+  // `parts` are in bed coordinates, so `settings` should have center_part false. Per layer the
+  // parts follow each other in the given order (a StructCurve's teeth down the chain), instead
+  // of hopping between parts nearest-first. MeshError when the parts' layer counts differ (their
+  // heights must match); each part's source names it in messages.
+  static LayerStack slice(const std::vector<TriangleMesh>& parts,
                           const profiles::Settings& settings);
 };
 

@@ -118,7 +118,7 @@ TEST(DesignPipeline, PlateSlicesAsOnePrintWithOneMeshPause) {
   const DesignPipeline p(Design::load(example("table-leg")), loader, quick());
   profiles::Settings settings = p.settings();
   settings.set("center_part", false, "test");
-  const LayerStack stack = PlateSlicer::slice(p, p.plates().front(), settings);
+  const LayerStack stack = PlateSlicer::slice(p.plate_parts(p.plates().front()), settings);
   ASSERT_TRUE(stack.mesh_pause.has_value());
   EXPECT_EQ(stack.mesh_pause->after_layer, 2);  // three lower layers
   std::size_t paths = 0;

@@ -72,7 +72,7 @@ TEST(Segment, LongChainIsCutToFitTheBed) {
     for (int i : s.teeth)
       for (const auto& polygon : b.flat.teeth()[i].footprint())
         points.insert(points.end(), polygon.begin(), polygon.end());
-    EXPECT_TRUE(ChainSegmenter::fit(points, bed).fits) << s.number;
+    EXPECT_TRUE(BedFit::fit(points, bed).fits) << s.number;
   }
   // With a cap the segments get shorter, never longer.
   for (const auto& s : ChainSegmenter::segment(b.flat, bed, 0.8, 3)) EXPECT_LE(s.teeth.size(), 3u);
@@ -95,10 +95,10 @@ TEST(Segment, FitFindsARotationThatFits) {
   const double c = std::cos(pi / 6), s = std::sin(pi / 6);
   for (auto [x, y] : std::vector<std::pair<double, double>>{{0, 0}, {200, 0}, {200, 10}, {0, 10}})
     strip.push_back({c * x - s * y, s * x + c * y});
-  const Fit f = ChainSegmenter::fit(strip, {210, 50});
+  const Fit f = BedFit::fit(strip, {210, 50});
   ASSERT_TRUE(f.fits);
   EXPECT_NEAR(f.width * f.depth, 2000, 1e-6);
-  EXPECT_FALSE(ChainSegmenter::fit(strip, {150, 150}).fits);
+  EXPECT_FALSE(BedFit::fit(strip, {150, 150}).fits);
 }
 
 }  // namespace

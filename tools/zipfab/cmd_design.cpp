@@ -52,7 +52,7 @@ int run_design(const DesignOptions& options) {
       const int number = plate_json["number"];
       const auto& plate = pipeline.plates()[static_cast<std::size_t>(number - 1)];
       const std::string stem = geometry::DesignPipeline::plate_stem(number);
-      const auto stack = geometry::PlateSlicer::slice(pipeline, plate, settings);
+      const auto stack = geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings);
       const std::string gcode_name = stem + ".gcode";
       std::ofstream gcode(out.path(gcode_name), std::ios::binary);
       const auto summary = writer.write(stack, gcode);
