@@ -8,8 +8,8 @@
 #include <sstream>
 #include <vector>
 
-#include "geometry/design_pipeline.hpp"
 #include "geometry/plate_slicer.hpp"
+#include "geometry/structcurve/design_pipeline.hpp"
 #include "printer/gcode_writer.hpp"
 #include "profiles/profile_loader.hpp"
 
@@ -49,7 +49,8 @@ int run_bench(int argc, char** argv) {
   std::vector<std::pair<std::string, double>> stages;
   for (int run = 0; run < runs; ++run) {
     const auto start = std::chrono::steady_clock::now();
-    const geometry::DesignPipeline pipeline(geometry::Design::load(path), loader);
+    const geometry::structcurve::DesignPipeline pipeline(geometry::structcurve::Design::load(path),
+                                                         loader);
     const double to_plates = seconds_since(start);
     profiles::Settings settings = pipeline.settings();
     settings.set("center_part", false, "bench");

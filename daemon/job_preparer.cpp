@@ -5,12 +5,12 @@
 #include <cmath>
 #include <fstream>
 
-#include "geometry/design.hpp"
 #include "geometry/design_output.hpp"
-#include "geometry/design_pipeline.hpp"
 #include "geometry/plate_slicer.hpp"
 #include "geometry/slicer.hpp"
 #include "geometry/stl_reader.hpp"
+#include "geometry/structcurve/design.hpp"
+#include "geometry/structcurve/design_pipeline.hpp"
 #include "printer/gcode_source.hpp"
 #include "printer/gcode_writer.hpp"
 #include "printer/line_protocol.hpp"
@@ -37,7 +37,7 @@ std::string option_text(const nlohmann::json& options, const char* key) {
 }
 
 std::string plate_stem(int number) {
-  return geometry::DesignPipeline::plate_stem(number);
+  return geometry::structcurve::DesignPipeline::plate_stem(number);
 }
 
 // Slices a LayerStack into <stem>.gcode and its manifest inside `out`; returns the plate.
@@ -72,7 +72,7 @@ PlateInfo write_plate(geometry::DesignOutput& out, int number, const geometry::L
 std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
                                       const nlohmann::json& options, const PrinterConfig& printer,
                                       geometry::DesignOutput& out) {
-  geometry::Design design = geometry::Design::load(input.string());
+  geometry::structcurve::Design design = geometry::structcurve::Design::load(input.string());
   // The plates are packed for the bed they are printed on: this printer's profile.
   design.apply_set("printer=" + printer.profile);
   if (auto material = option_text(options, "material"); !material.empty())
@@ -82,7 +82,7 @@ std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
   for (const auto& assignment : job_overrides(options)) design.apply_set(assignment);
 
   const profiles::ProfileLoader loader;
-  const geometry::DesignPipeline pipeline(design, loader);
+  const geometry::structcurve::DesignPipeline pipeline(design, loader);
   pipeline.write_geometry(out);
   profiles::Settings settings = pipeline.settings();
   settings.set("center_part", false, "zipfabd: plates are placed on the bed");

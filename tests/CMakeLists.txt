@@ -1,8 +1,9 @@
 include(GoogleTest)
 
-# One test program per library; each folder's *.cpp files are its tests.
+# One test program per library; the *.cpp files of each folder (and its kind folders) are its
+# tests.
 function(zipfab_test_program name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
   endif()

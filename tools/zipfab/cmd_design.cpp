@@ -6,8 +6,8 @@
 #include <fstream>
 #include <iostream>
 
-#include "geometry/design_pipeline.hpp"
 #include "geometry/plate_slicer.hpp"
+#include "geometry/structcurve/design_pipeline.hpp"
 #include "printer/gcode_writer.hpp"
 #include "printer/print_hash.hpp"
 #include "printer/print_manifest.hpp"
@@ -28,10 +28,10 @@ struct DesignOptions {
 };
 
 int run_design(const DesignOptions& options) {
-  geometry::Design design = geometry::Design::load(options.design);
+  geometry::structcurve::Design design = geometry::structcurve::Design::load(options.design);
   for (const auto& assignment : options.overrides) design.apply_set(assignment);
   const profiles::ProfileLoader loader;
-  const geometry::DesignPipeline pipeline(design, loader);
+  const geometry::structcurve::DesignPipeline pipeline(design, loader);
   if (options.check) {
     std::cout << pipeline.summary() << "design is valid; nothing written (--check)\n";
     return exit_ok;
@@ -51,7 +51,7 @@ int run_design(const DesignOptions& options) {
     for (auto& plate_json : manifest["plates"]) {
       const int number = plate_json["number"];
       const auto& plate = pipeline.plates()[static_cast<std::size_t>(number - 1)];
-      const std::string stem = geometry::DesignPipeline::plate_stem(number);
+      const std::string stem = geometry::structcurve::DesignPipeline::plate_stem(number);
       const auto stack = geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings);
       const std::string gcode_name = stem + ".gcode";
       std::ofstream gcode(out.path(gcode_name), std::ios::binary);
