@@ -4,7 +4,7 @@ foreach(source ${ZIPFAB_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(bench_${name} ${source})
   set_target_properties(bench_${name} PROPERTIES OUTPUT_NAME ${name})
-  target_link_libraries(bench_${name} PRIVATE zipfab_printer zipfab_geometry zipfab_profiles
+  target_link_libraries(bench_${name} PRIVATE zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
                                               nlohmann_json::nlohmann_json)
   target_compile_definitions(bench_${name} PRIVATE ZIPFAB_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                    ZIPFAB_BINARY_DIR="${CMAKE_BINARY_DIR}")

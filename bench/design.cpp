@@ -1,16 +1,17 @@
-// bench/design: examples/boat-arch.yaml from YAML to plates (no slicing), and to every plate's
-// G-code, timed; goal: plates < 2 s, all G-code < 10 s on one core. Run by hand.
+// bench/design: a design (default examples/boat-arch.yaml) from YAML to its plates (the kind's
+// build, no slicing), and through the plate loop to every output file (STL, G-code, manifests,
+// artifacts) in a temporary directory, timed; goal: plates < 2 s, all G-code < 10 s. Run by hand.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <vector>
 
-#include "geometry/plate_slicer.hpp"
-#include "geometry/structcurve/design_pipeline.hpp"
-#include "printer/gcode_writer.hpp"
+#include "geometry/design_file.hpp"
+#include "output/plate_loop.hpp"
 #include "profiles/profile_loader.hpp"
 
 using namespace zipfab;
@@ -40,45 +41,45 @@ int main(int argc, char** argv) {
 }
 
 int run_bench(int argc, char** argv) {
+  namespace fs = std::filesystem;
   const std::string path =
       argc > 1 ? argv[1] : std::string(ZIPFAB_SOURCE_DIR) + "/examples/boat-arch.yaml";
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
   const profiles::ProfileLoader loader;
-  std::vector<double> plates_s, gcode_s;
-  std::size_t bytes = 0, plates = 0, segments = 0, teeth = 0;
+  const fs::path dir =
+      fs::temp_directory_path() / fmt::format("zipfab-bench-design-{}", ::getpid()) / "out";
+  std::vector<double> plates_s, outputs_s;
+  std::uintmax_t bytes = 0;
+  std::size_t plates = 0, artifacts = 0;
   std::vector<std::pair<std::string, double>> stages;
   for (int run = 0; run < runs; ++run) {
+    fs::remove_all(dir);
     const auto start = std::chrono::steady_clock::now();
-    const geometry::structcurve::DesignPipeline pipeline(geometry::structcurve::Design::load(path),
-                                                         loader);
-    const double to_plates = seconds_since(start);
-    profiles::Settings settings = pipeline.settings();
-    settings.set("center_part", false, "bench");
-    const printer::GcodeWriter writer(settings);
+    const geometry::DesignFile design = geometry::DesignFile::load(path);
+    const geometry::DesignBuild build = design.build(loader);
+    plates_s.push_back(seconds_since(start));
+    output::DesignOutput out(dir);
+    const auto written = output::PlateLoop::write(design, build, out);
+    out.commit();
+    outputs_s.push_back(seconds_since(start));
     bytes = 0;
-    for (const auto& plate : pipeline.plates()) {
-      std::ostringstream out;
-      writer.write(geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings), out);
-      bytes += out.str().size();
-    }
-    plates_s.push_back(to_plates);
-    gcode_s.push_back(seconds_since(start));
-    plates = pipeline.plates().size();
-    segments = pipeline.segments().size();
-    teeth = pipeline.chain().size();
-    stages = pipeline.timings();
+    for (const auto& plate : written.plates) bytes += fs::file_size(dir / plate.gcode);
+    plates = written.plates.size();
+    artifacts = written.artifacts.size();
+    stages = written.timings;
   }
+  fs::remove_all(dir.parent_path());
   std::sort(plates_s.begin(), plates_s.end());
-  std::sort(gcode_s.begin(), gcode_s.end());
+  std::sort(outputs_s.begin(), outputs_s.end());
   std::cout << fmt::format(
-      "design bench: {} ({} teeth, {} segments, {} plates, {:.1f} MB of G-code), {} runs\n", path,
-      teeth, segments, plates, bytes / 1e6, runs);
+      "design bench: {} ({} plates, {:.1f} MB of G-code, {} artifacts), {} runs\n", path, plates,
+      bytes / 1e6, artifacts, runs);
   std::cout << fmt::format(
-      "  YAML → plates (no slicing): best {:.2f} s, median {:.2f} s   (goal < 2 s)\n",
+      "  YAML → plates (no slicing):      best {:.2f} s, median {:.2f} s   (goal < 2 s)\n",
       plates_s.front(), plates_s[plates_s.size() / 2]);
   std::cout << fmt::format(
-      "  YAML → all G-code:          best {:.2f} s, median {:.2f} s   (goal < 10 s)\n",
-      gcode_s.front(), gcode_s[gcode_s.size() / 2]);
+      "  YAML → every file (G-code too):  best {:.2f} s, median {:.2f} s   (goal < 10 s)\n",
+      outputs_s.front(), outputs_s[outputs_s.size() / 2]);
   std::cout << "  stages of the last run:\n";
   for (const auto& [stage, s] : stages) std::cout << fmt::format("    {:<18} {:.3f} s\n", stage, s);
   return 0;

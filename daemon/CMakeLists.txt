@@ -5,7 +5,7 @@ if(NOT ZIPFAB_DAEMON_SOURCES)
   return()
 endif()
 add_library(zipfab_daemon STATIC ${ZIPFAB_DAEMON_SOURCES})
-target_link_libraries(zipfab_daemon PUBLIC zipfab_printer zipfab_geometry zipfab_profiles
+target_link_libraries(zipfab_daemon PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
                                      nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
                                      Boost::boost PkgConfig::SYSTEMD)
 

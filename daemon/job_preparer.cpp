@@ -5,14 +5,11 @@
 #include <cmath>
 #include <fstream>
 
-#include "geometry/design_output.hpp"
-#include "geometry/plate_slicer.hpp"
+#include "geometry/design_file.hpp"
 #include "geometry/slicer.hpp"
 #include "geometry/stl_reader.hpp"
-#include "geometry/structcurve/design.hpp"
-#include "geometry/structcurve/design_pipeline.hpp"
+#include "output/plate_loop.hpp"
 #include "printer/gcode_source.hpp"
-#include "printer/gcode_writer.hpp"
 #include "printer/line_protocol.hpp"
 #include "printer/print_hash.hpp"
 #include "printer/print_manifest.hpp"
@@ -37,42 +34,31 @@ std::string option_text(const nlohmann::json& options, const char* key) {
 }
 
 std::string plate_stem(int number) {
-  return geometry::structcurve::DesignPipeline::plate_stem(number);
+  return "plate-" + std::to_string(number);
 }
 
-// Slices a LayerStack into <stem>.gcode and its manifest inside `out`; returns the plate.
-PlateInfo write_plate(geometry::DesignOutput& out, int number, const geometry::LayerStack& stack,
-                      const profiles::Settings& settings, const std::string& input_sha256) {
-  const std::string stem = plate_stem(number);
-  const std::string gcode_name = stem + ".gcode";
-  const printer::GcodeWriter writer(settings);
-  std::ofstream gcode(out.path(gcode_name), std::ios::binary);
-  const auto summary = writer.write(stack, gcode);
-  gcode.close();
-  if (!gcode) throw std::runtime_error(fmt::format("{}: cannot write", gcode_name));
-  const auto manifest =
-      printer::PrintManifest::make(stack, settings, summary, input_sha256, gcode_name);
-  const std::string manifest_name = printer::PrintManifest::file_name(stem);
-  out.write_text(manifest_name, manifest.dump(2) + "\n");
-
+// A written plate as the daemon keeps it: files relative to the job directory, and the number of
+// commands the streamer will send (the firmware's line limit is the plate's).
+PlateInfo plate_info(output::DesignOutput& out, int number, const output::WrittenPlate& written,
+                     const profiles::Settings& settings) {
   PlateInfo plate;
   plate.number = number;
-  plate.gcode = "plates/" + gcode_name;
-  plate.manifest = "plates/" + manifest_name;
-  plate.layers = static_cast<int>(stack.layers.size());
+  plate.gcode = "plates/" + written.gcode;
+  plate.manifest = "plates/" + written.manifest;
+  plate.layers = written.layers;
   const printer::LineProtocol protocol(
       static_cast<std::size_t>(settings.get_int("max_line_bytes")));
-  plate.commands = printer::GcodeSource::scan(out.path(gcode_name), protocol).commands;
-  if (stack.mesh_pause) plate.mesh_pause_after_layer = stack.mesh_pause->after_layer;
-  plate.estimated_time_s = std::round(summary.estimated_time_s);
-  plate.filament_g = std::round(summary.filament_g * 100) / 100;
+  plate.commands = printer::GcodeSource::scan(out.path(written.gcode), protocol).commands;
+  plate.mesh_pause_after_layer = written.mesh_pause_after_layer;
+  plate.estimated_time_s = written.estimated_time_s;
+  plate.filament_g = written.filament_g;
   return plate;
 }
 
 std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
                                       const nlohmann::json& options, const PrinterConfig& printer,
-                                      geometry::DesignOutput& out) {
-  geometry::structcurve::Design design = geometry::structcurve::Design::load(input.string());
+                                      output::DesignOutput& out) {
+  geometry::DesignFile design = geometry::DesignFile::load(input.string());
   // The plates are packed for the bed they are printed on: this printer's profile.
   design.apply_set("printer=" + printer.profile);
   if (auto material = option_text(options, "material"); !material.empty())
@@ -81,37 +67,29 @@ std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
   for (const auto& assignment : printer.overrides) design.apply_set(assignment);
   for (const auto& assignment : job_overrides(options)) design.apply_set(assignment);
 
-  const profiles::ProfileLoader loader;
-  const geometry::structcurve::DesignPipeline pipeline(design, loader);
-  pipeline.write_geometry(out);
-  profiles::Settings settings = pipeline.settings();
-  settings.set("center_part", false, "zipfabd: plates are placed on the bed");
-  nlohmann::json manifest = pipeline.manifest();
+  const geometry::DesignBuild build = design.build(profiles::ProfileLoader());
+  const auto written = output::PlateLoop::write(design, build, out);
   std::vector<PlateInfo> plates;
-  for (auto& plate_json : manifest["plates"]) {
-    const int number = plate_json["number"];
-    const auto& plate = pipeline.plates()[static_cast<std::size_t>(number - 1)];
-    const auto stack = geometry::PlateSlicer::slice(pipeline.plate_parts(plate), settings);
-    const std::string stl_sha = printer::Sha256::file_hex(out.path(plate_stem(number) + ".stl"));
-    plates.push_back(write_plate(out, number, stack, settings, stl_sha));
-    plate_json["gcode"] = plate_stem(number) + ".gcode";
-  }
-  out.write_text("design.manifest.json", manifest.dump(2) + "\n");
+  for (std::size_t k = 0; k < written.plates.size(); ++k)
+    plates.push_back(
+        plate_info(out, written.plates[k].number, written.plates[k], build.prints[k].settings));
   return plates;
 }
 
 std::vector<PlateInfo> prepare_stl(const std::filesystem::path& input,
                                    const nlohmann::json& options, const PrinterConfig& printer,
-                                   geometry::DesignOutput& out) {
+                                   output::DesignOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const auto mesh = geometry::StlReader::read(input.string());
   const auto stack = geometry::Slicer::slice(mesh, settings, settings.get_bool("mesh_embed"));
-  return {write_plate(out, 1, stack, settings, printer::Sha256::file_hex(input))};
+  const auto written = output::PlateLoop::write_gcode(stack, settings, plate_stem(1),
+                                                      printer::Sha256::file_hex(input), out);
+  return {plate_info(out, 1, written, settings)};
 }
 
 std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
                                      const nlohmann::json& options, const PrinterConfig& printer,
-                                     geometry::DesignOutput& out) {
+                                     output::DesignOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const printer::LineProtocol protocol(
       static_cast<std::size_t>(settings.get_int("max_line_bytes")));
@@ -157,7 +135,7 @@ std::vector<PlateInfo> JobPreparer::prepare(JobKind kind, const std::filesystem:
                                             const nlohmann::json& options,
                                             const PrinterConfig& printer,
                                             const std::filesystem::path& job_dir) {
-  geometry::DesignOutput out(job_dir / "plates");
+  output::DesignOutput out(job_dir / "plates");
   std::vector<PlateInfo> plates;
   switch (kind) {
     case JobKind::design:

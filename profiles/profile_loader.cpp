@@ -108,8 +108,10 @@ std::vector<std::string> ProfileLoader::available(std::string_view kind) const {
 
 Settings ProfileLoader::load(const ProfileChoice& choice) const {
   Settings settings = Settings::defaults();
-  apply_file(settings, resolve("printer", choice.printer), SettingGroup::printer);
-  apply_file(settings, resolve("material", choice.material), SettingGroup::material);
+  if (!choice.printer.empty())
+    apply_file(settings, resolve("printer", choice.printer), SettingGroup::printer);
+  if (!choice.material.empty())
+    apply_file(settings, resolve("material", choice.material), SettingGroup::material);
   if (!choice.mesh.empty()) {
     auto mesh_file = resolve("mesh", choice.mesh);
     settings.set("mesh_embed", true, mesh_file.string());

@@ -10,9 +10,9 @@
 namespace zipfab::profiles {
 
 struct ProfileChoice {
-  std::string printer;                 // name under profiles/printers/ or a path to a YAML file
-  std::string material;                // name under profiles/materials/ or a path
-  std::string mesh;                    // empty: no mesh, the part is printed plain
+  std::string printer;   // name under profiles/printers/ or a path to a YAML file; empty: defaults
+  std::string material;  // name under profiles/materials/ or a path; empty: the defaults
+  std::string mesh;      // empty: no mesh, the part is printed plain
   std::vector<std::string> overrides;  // "key=value", as given to --set
 };
 

@@ -1,7 +1,7 @@
 # The operator CLI: one file per subcommand under tools/zipfab/.
 file(GLOB ZIPFAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab/*.cpp)
 add_executable(zipfab ${ZIPFAB_CLI_SOURCES})
-target_link_libraries(zipfab PRIVATE zipfab_printer zipfab_geometry zipfab_profiles CLI11::CLI11
+target_link_libraries(zipfab PRIVATE zipfab_output zipfab_printer zipfab_geometry zipfab_profiles CLI11::CLI11
                                      nlohmann_json::nlohmann_json)
 if(TARGET zipfab_printer_sim)
   target_link_libraries(zipfab PRIVATE zipfab_printer_sim)

@@ -1,4 +1,5 @@
-// Design: a StructCurve design file (version 1), parsed and validated; errors name the key.
+// Design: the body of a StructCurve design file (its spline, template, tooth and tolerance),
+// parsed and validated; errors name the file, line and key.
 #pragma once
 
 #include <optional>
@@ -6,10 +7,11 @@
 #include <vector>
 
 #include "geometry/design_error.hpp"
+#include "geometry/design_kind.hpp"
 #include "geometry/triangle_mesh.hpp"
 
-namespace zipfab::profiles {
-class ProfileLoader;
+namespace zipfab::geometry {
+class DesignReader;
 }
 
 namespace zipfab::geometry::structcurve {
@@ -21,38 +23,27 @@ struct ToothSize {
   std::optional<double> height;  // mm along the pivot axes: the printed thickness
 };
 
-struct Design {
-  std::string source;  // file the design came from, named in messages
-  std::string name;
+struct Design : DesignBody {
+  std::string source;                // file the design came from, named in messages
   std::vector<Vec3> control_points;  // piecewise cubic Bézier, 3n+1 points
   std::vector<double> theta_deg;     // one per control point
   std::string template_name = "revolute-a";
   ToothSize tooth;
   double tolerance = 0.8;
-  std::string printer;
-  std::string material;
-  std::string mesh;
-  std::vector<std::string> overrides;  // setting overrides "key=value": `set:` then --set
-  std::vector<int> point_lines;        // 1-based line of each control point (0 if unknown)
+  std::vector<int> point_lines;  // 1-based line of each control point (0 if unknown)
 
   static constexpr double min_tolerance = 0.3;
   static constexpr double max_tolerance = 2.0;
 
-  // Reads and validates a design file; DesignError names file:line: key.
-  static Design load(const std::string& path);
-  // Parses text; `source` names it in messages.
-  static Design parse(const std::string& text, const std::string& source);
+  // The body's keys (spline, template, tooth, tolerance) from a design file.
+  static Design parse(const DesignReader& reader);
 
-  // Applies one --set key=value: design keys (tolerance, template, tooth.pitch, tooth.width,
-  // tooth.height, name, printer, material, mesh) change the design, others become setting
-  // overrides. Re-validates.
-  void apply_set(const std::string& assignment);
+  // --set tolerance, template, tooth.pitch, tooth.width or tooth.height; false for other keys.
+  bool apply_set(const std::string& key, const std::string& value) override;
 
   // Checks the geometry and values (point count, coincident points, corners, zero length, θ
-  // count, tolerance range, template name). Called by load/parse/apply_set.
-  void validate() const;
-  // Checks that the printer, material and mesh profiles exist.
-  void validate_profiles(const profiles::ProfileLoader& loader) const;
+  // count, tolerance range, template name, tooth sizes).
+  void validate() const override;
 
   // "file:line: spline.control_points[k]" for messages about a control point.
   std::string point_location(std::size_t k) const;

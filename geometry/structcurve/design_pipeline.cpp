@@ -9,7 +9,6 @@
 #include "geometry/layout_svg.hpp"
 #include "geometry/mesh_check.hpp"
 #include "geometry/prism_builder.hpp"
-#include "geometry/stl_writer.hpp"
 #include "geometry/structcurve/tooth_clearance.hpp"
 #include "profiles/profile_loader.hpp"
 
@@ -28,23 +27,14 @@ double round6(double x) {
 
 }  // namespace
 
-DesignPipeline::DesignPipeline(Design design, const profiles::ProfileLoader& loader)
-    : DesignPipeline(std::move(design), loader, Options{}) {}
-
-DesignPipeline::DesignPipeline(Design design, const profiles::ProfileLoader& loader,
+DesignPipeline::DesignPipeline(const DesignFile& file, const profiles::ProfileLoader& loader,
                                Options options)
-    : design_(std::move(design)), options_(options) {
+    : DesignPipeline(file.header(), file.body<Design>(), file.settings(loader), options) {}
+
+DesignPipeline::DesignPipeline(const DesignHeader& header, Design design,
+                               const profiles::Settings& settings, Options options)
+    : header_(header), design_(std::move(design)), options_(options), settings_(settings) {
   design_.validate();
-  design_.validate_profiles(loader);
-  profiles::ProfileChoice choice{design_.printer, design_.material, design_.mesh,
-                                 design_.overrides};
-  try {
-    settings_ = loader.load(choice);
-  } catch (const DesignError&) {
-    throw;
-  } catch (const InputError& error) {
-    throw DesignError(fmt::format("{}: {}", design_.source, error.what()));
-  }
   const BuildVolume volume = BuildVolume::from(settings_);
   bed_width_ = volume.bed_width;
   bed_depth_ = volume.bed_depth;
@@ -63,9 +53,9 @@ void DesignPipeline::run() {
   };
   auto located = [&](const DesignError& error) {
     const std::string what = error.what();
-    return what.rfind(design_.source, 0) == 0
+    return what.rfind(header_.source, 0) == 0
                ? error
-               : DesignError(fmt::format("{}: {}", design_.source, what));
+               : DesignError(fmt::format("{}: {}", header_.source, what));
   };
 
   spline_ = std::make_unique<BezierSpline>(design_.control_points);
@@ -82,7 +72,7 @@ void DesignPipeline::run() {
     check_ = TemplateCheck::run(*template_);
     if (!check_->ok())
       throw DesignError(fmt::format("{}: template: {} fails its check at these parameters:\n{}",
-                                    design_.source, template_->name(), check_->summary()));
+                                    header_.source, template_->name(), check_->summary()));
     lap("template check");
   }
   limits_ = CurvatureLimit::compute(*template_);
@@ -156,14 +146,6 @@ std::vector<PlateItem> DesignPipeline::plate_items(const std::vector<Segment>& s
   return items;
 }
 
-TriangleMesh DesignPipeline::plate_mesh(const Plate& plate) const {
-  TriangleMesh mesh(plate_stem(plate.number) + ".stl");
-  for (const auto& placement : plate.placements)
-    for (int i : segments_[placement.item].teeth)
-      add_tooth(mesh, flat_->teeth()[i], template_->slabs(), placement.transform);
-  return mesh;
-}
-
 std::vector<TriangleMesh> DesignPipeline::plate_parts(const Plate& plate) const {
   std::vector<TriangleMesh> parts;
   for (const auto& placement : plate.placements)
@@ -181,7 +163,7 @@ TriangleMesh DesignPipeline::assembled_mesh() const {
 
 std::string DesignPipeline::layout_svg() const {
   const LayoutText text{
-      design_.name, fmt::format("{} segments", segments_.size()),
+      header_.name, fmt::format("{} segments", segments_.size()),
       "yellow: lay the mesh here after the lower layers; numbers: assembly order (zip tooth 1, 2, "
       "3, … each swings in about its pivot)"};
   return LayoutSvg::render(text, plates_, items_, {bed_width_, bed_depth_, margin_});
@@ -191,12 +173,6 @@ nlohmann::json DesignPipeline::manifest() const {
   using nlohmann::json;
   const auto& t = *template_;
   json m;
-  m["generator"] = "zipfab design";
-  m["design"] = design_.name;
-  m["source"] = design_.source;
-  m["kind"] = "structcurve";
-  m["profiles"] = {
-      {"printer", design_.printer}, {"material", design_.material}, {"mesh", design_.mesh}};
   json tj = {{"name", t.name()},
              {"pitch", t.pitch()},
              {"width", t.params().width},
@@ -250,22 +226,6 @@ nlohmann::json DesignPipeline::manifest() const {
                     {"halvings", s.halvings}});
   }
   m["segments"] = segs;
-  json plates = json::array();
-  for (const auto& plate : plates_) {
-    json ps = json::array();
-    Box2 box;
-    for (const auto& placement : plate.placements) {
-      ps.push_back(segments_[placement.item].number);
-      box.add(placement.box);
-    }
-    plates.push_back({{"number", plate.number},
-                      {"segments", ps},
-                      {"stl", plate_stem(plate.number) + ".stl"},
-                      {"box",
-                       {{"min", {round6(box.min_x), round6(box.min_y)}},
-                        {"max", {round6(box.max_x), round6(box.max_y)}}}}});
-  }
-  m["plates"] = plates;
   json frames = json::array();
   for (const auto& tooth : chain_->teeth()) {
     const auto& f = tooth.frame;
@@ -294,10 +254,24 @@ nlohmann::json DesignPipeline::manifest() const {
   return m;
 }
 
+nlohmann::json DesignPipeline::plate_manifest(const Plate& plate) const {
+  nlohmann::json segments = nlohmann::json::array();
+  Box2 box;
+  for (const auto& placement : plate.placements) {
+    segments.push_back(segments_[placement.item].number);
+    box.add(placement.box);
+  }
+  return {{"number", plate.number},
+          {"segments", segments},
+          {"box",
+           {{"min", {round6(box.min_x), round6(box.min_y)}},
+            {"max", {round6(box.max_x), round6(box.max_y)}}}}};
+}
+
 std::string DesignPipeline::summary() const {
   const auto& t = *template_;
   const auto cs = chain_->curvature_summary();
-  std::string out = fmt::format("{}: {} ({}), {:.1f} mm of curve\n", design_.source, design_.name,
+  std::string out = fmt::format("{}: {} ({}), {:.1f} mm of curve\n", header_.source, header_.name,
                                 t.name(), spline_->length());
   out += fmt::format(
       "  teeth: {} (chain A {}, chain B {}), pitch {} mm, width {} mm, height {} mm, tolerance {} "
@@ -329,14 +303,6 @@ std::string DesignPipeline::summary() const {
                        s.halvings ? fmt::format(", halved {}×", s.halvings) : "", plate_of[k]);
   }
   return out;
-}
-
-void DesignPipeline::write_geometry(DesignOutput& out) const {
-  for (const auto& plate : plates_)
-    StlWriter::write_binary(plate_mesh(plate),
-                            out.path(plate_stem(plate.number) + ".stl").string());
-  StlWriter::write_binary(assembled_mesh(), out.path("assembled.stl").string());
-  out.write_text("layout.svg", layout_svg());
 }
 
 }  // namespace zipfab::geometry::structcurve

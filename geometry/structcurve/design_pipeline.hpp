@@ -1,6 +1,6 @@
 // DesignPipeline: a StructCurve design to plates: spline, frames, template (checked), chain,
-// curvature check, flattening, clearance, segments, plates; and its outputs (plate STLs,
-// assembled STL, layout SVG, design manifest).
+// curvature check, flattening, clearance, segments, plates; and what its build is made of (the
+// plates' teeth, the assembled shape, the layout SVG, its manifest part, its summary).
 #pragma once
 
 #include <map>
@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "geometry/design_output.hpp"
+#include "geometry/design_file.hpp"
 #include "geometry/plate_packer.hpp"
 #include "geometry/structcurve/chain_flattening.hpp"
 #include "geometry/structcurve/chain_segmenter.hpp"
@@ -27,18 +27,24 @@ class ProfileLoader;
 
 namespace zipfab::geometry::structcurve {
 
+struct DesignPipelineOptions {
+  bool check_template = true;  // prove the template at the design's parameters first
+  double segment_gap = 5;      // mm between segments on a plate
+};
+
 class DesignPipeline {
  public:
-  struct Options {
-    bool check_template = true;  // prove the template at the design's parameters first
-    double segment_gap = 5;      // mm between segments on a plate
-  };
+  using Options = DesignPipelineOptions;
 
-  // Loads the profiles the design names (its `set:` and --set overrides last) and runs every
-  // stage up to the plates. DesignError (or another InputError) on a design it cannot make.
-  DesignPipeline(Design design, const profiles::ProfileLoader& loader);
-  DesignPipeline(Design design, const profiles::ProfileLoader& loader, Options options);
+  // Runs every stage up to the plates with the header's settings (DesignFile::settings).
+  // DesignError (or another InputError) on a design it cannot make.
+  DesignPipeline(const DesignHeader& header, Design design, const profiles::Settings& settings,
+                 Options options = {});
+  // The same for a parsed file, its settings loaded with `loader`.
+  DesignPipeline(const DesignFile& file, const profiles::ProfileLoader& loader,
+                 Options options = {});
 
+  const DesignHeader& header() const { return header_; }
   const Design& design() const { return design_; }
   const profiles::Settings& settings() const { return settings_; }
   const BezierSpline& spline() const { return *spline_; }
@@ -57,23 +63,23 @@ class DesignPipeline {
 
   // The segments as items to pack and draw: every tooth numbered, the mesh strip, the label.
   std::vector<PlateItem> plate_items(const std::vector<Segment>& segments) const;
-  // The printed teeth of a plate as closed shells in bed coordinates (bottom face at Z 0).
-  TriangleMesh plate_mesh(const Plate& plate) const;
-  // The same teeth one mesh each, in print order, named "plate-<n> tooth <i>".
+  // The printed teeth of a plate, one closed shell each in bed coordinates (bottom face at Z 0),
+  // in print order, named "plate-<n> tooth <i>".
   std::vector<TriangleMesh> plate_parts(const Plate& plate) const;
   TriangleMesh assembled_mesh() const;
   std::string layout_svg() const;
+  // The StructCurve's part of design.manifest.json (template, curve, teeth, segments, frames,
+  // assembly) and its fields of one plate (segments, box).
   nlohmann::json manifest() const;
+  nlohmann::json plate_manifest(const Plate& plate) const;
   std::string summary() const;
 
   static std::string plate_stem(int number) { return "plate-" + std::to_string(number); }
-  // plate-<n>.stl, assembled.stl, layout.svg; the manifest is left to the caller (it may add
-  // the G-code files) — see manifest().
-  void write_geometry(DesignOutput& out) const;
 
  private:
   void run();
 
+  DesignHeader header_;
   Design design_;
   Options options_;
   profiles::Settings settings_;

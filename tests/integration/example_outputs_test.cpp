@@ -22,8 +22,8 @@ namespace {
 const fs::path source_dir = ZIPFAB_SOURCE_DIR;
 const fs::path hash_file = source_dir / "tests/integration/data/example-outputs.sha256";
 
-// Fields the manifests gained after the hashes were recorded (none yet).
-const std::vector<std::string> new_design_keys = {};
+// Fields the manifests gained after the hashes were recorded: the common part of every kind.
+const std::vector<std::string> new_design_keys = {"artifacts", "timings"};
 const std::vector<std::string> new_plate_keys = {};
 const std::vector<std::string> new_settings = {};
 

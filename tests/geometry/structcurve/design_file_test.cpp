@@ -1,6 +1,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "geometry/design_file.hpp"
 #include "geometry/structcurve/design.hpp"
 #include "profiles/profile_loader.hpp"
 
@@ -37,7 +38,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 std::string error_of(const std::string& text) {
   try {
-    Design::parse(text, "d.yaml");
+    DesignFile::parse(text, "d.yaml");
   } catch (const DesignError& error) {
     return error.what();
   }
@@ -45,8 +46,11 @@ std::string error_of(const std::string& text) {
 }
 
 TEST(DesignFile, ParsesEveryKey) {
-  const Design d = Design::parse(valid, "d.yaml");
-  EXPECT_EQ(d.name, "table-leg");
+  const DesignFile file = DesignFile::parse(valid, "d.yaml");
+  const Design& d = file.body<Design>();
+  EXPECT_EQ(file.header().kind, "structcurve");
+  EXPECT_EQ(file.kind().name(), "structcurve");
+  EXPECT_EQ(file.header().name, "table-leg");
   ASSERT_EQ(d.control_points.size(), 4u);
   EXPECT_DOUBLE_EQ(d.control_points[2].z, 60);
   EXPECT_EQ(d.theta_deg, (std::vector<double>{0, 0, 90, 90}));
@@ -55,9 +59,10 @@ TEST(DesignFile, ParsesEveryKey) {
   EXPECT_DOUBLE_EQ(*d.tooth.width, 24);
   EXPECT_DOUBLE_EQ(*d.tooth.height, 6);
   EXPECT_DOUBLE_EQ(d.tolerance, 0.8);
-  EXPECT_EQ(d.printer, "prusa-mk4");
-  EXPECT_EQ(d.mesh, "fiberglass-screen-0.3");
-  EXPECT_EQ(d.overrides, (std::vector<std::string>{"wall_count=3"}));
+  EXPECT_EQ(file.header().printer, "prusa-mk4");
+  EXPECT_EQ(file.header().material, "pla");
+  EXPECT_EQ(file.header().mesh, "fiberglass-screen-0.3");
+  EXPECT_EQ(file.header().overrides, (std::vector<std::string>{"wall_count=3"}));
   EXPECT_EQ(d.point_lines, (std::vector<int>{6, 7, 8, 9}));
   EXPECT_EQ(d.point_location(2), "d.yaml:8: spline.control_points[2]");
 }
@@ -65,7 +70,8 @@ TEST(DesignFile, ParsesEveryKey) {
 TEST(DesignFile, ToothAndTemplateAreOptional) {
   std::string text = replaced(valid, "tooth: {pitch: 10, width: 24, height: 6}\n", "");
   text = replaced(text, "template: revolute-a\n", "");
-  const Design d = Design::parse(text, "d.yaml");
+  const DesignFile file = DesignFile::parse(text, "d.yaml");
+  const Design& d = file.body<Design>();
   EXPECT_EQ(d.template_name, "revolute-a");
   EXPECT_FALSE(d.tooth.pitch.has_value());
 }
@@ -120,7 +126,7 @@ TEST(DesignFile, UnknownTemplateKindVersionAndKeys) {
   EXPECT_THAT(error_of(replaced(valid, "revolute-a", "revolute-c")),
               HasSubstr("d.yaml:11: template: unknown template 'revolute-c'"));
   EXPECT_THAT(error_of(replaced(valid, "structcurve", "wireframe")),
-              HasSubstr("kind: unknown kind"));
+              HasSubstr("d.yaml:2: kind: unknown kind 'wireframe' (known: structcurve)"));
   EXPECT_THAT(error_of(replaced(valid, "zipfab: 1", "zipfab: 2")),
               HasSubstr("zipfab: unsupported design file version '2'"));
   EXPECT_THAT(error_of(replaced(valid, "tolerance:", "tolerence:")),
@@ -143,11 +149,11 @@ TEST(DesignFile, CornerAtAJoinIsRejected) {
 
 TEST(DesignFile, UnknownProfileNamesTheKey) {
   const profiles::ProfileLoader loader;
-  Design d = Design::parse(valid, "d.yaml");
-  EXPECT_NO_THROW(d.validate_profiles(loader));
-  d.printer = "no-such-printer";
+  DesignFile d = DesignFile::parse(valid, "d.yaml");
+  EXPECT_NO_THROW(d.settings(loader));
+  d.apply_set("printer=no-such-printer");
   try {
-    d.validate_profiles(loader);
+    d.settings(loader);
     FAIL() << "accepted an unknown printer";
   } catch (const DesignError& error) {
     EXPECT_THAT(error.what(),
@@ -157,18 +163,31 @@ TEST(DesignFile, UnknownProfileNamesTheKey) {
 }
 
 TEST(DesignFile, SetChangesDesignKeysOrBecomesAnOverride) {
-  Design d = Design::parse(valid, "d.yaml");
-  d.apply_set("tolerance=1.2");
-  d.apply_set("tooth.pitch=12");
-  d.apply_set("template=revolute-b");
-  d.apply_set("layer_height=0.2");
+  DesignFile file = DesignFile::parse(valid, "d.yaml");
+  file.apply_set("tolerance=1.2");
+  file.apply_set("tooth.pitch=12");
+  file.apply_set("template=revolute-b");
+  file.apply_set("layer_height=0.2");
+  file.apply_set("name=leg-2");
+  const Design& d = file.body<Design>();
   EXPECT_DOUBLE_EQ(d.tolerance, 1.2);
   EXPECT_DOUBLE_EQ(*d.tooth.pitch, 12);
   EXPECT_EQ(d.template_name, "revolute-b");
-  EXPECT_EQ(d.overrides.back(), "layer_height=0.2");
-  EXPECT_THROW(d.apply_set("tolerance=5"), DesignError);
-  EXPECT_THROW(d.apply_set("tolerance=abc"), DesignError);
-  EXPECT_THROW(d.apply_set("novalue"), DesignError);
+  EXPECT_EQ(file.header().name, "leg-2");
+  EXPECT_EQ(file.header().overrides.back(), "layer_height=0.2");
+  EXPECT_THAT(
+      [&] {
+        try {
+          file.apply_set("tolerance=5");
+        } catch (const DesignError& error) {
+          return std::string(error.what());
+        }
+        return std::string("no error");
+      }(),
+      HasSubstr("--set tolerance=5: d.yaml: tolerance: 5 mm is out of range"));
+  EXPECT_THROW(file.apply_set("tolerance=abc"), DesignError);
+  EXPECT_THROW(file.apply_set("novalue"), DesignError);
+  EXPECT_THROW(file.apply_set("name=a/b"), DesignError);
 }
 
 }  // namespace

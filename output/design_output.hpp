@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace zipfab::geometry {
+namespace zipfab::output {
 
 class DesignOutput {
  public:
@@ -32,4 +32,4 @@ class DesignOutput {
   bool committed_ = false;
 };
 
-}  // namespace zipfab::geometry
+}  // namespace zipfab::output

@@ -1,4 +1,4 @@
-#include "geometry/design_output.hpp"
+#include "output/design_output.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <regex>
 #include <stdexcept>
 
-namespace zipfab::geometry {
+namespace zipfab::output {
 
 namespace fs = std::filesystem;
 
@@ -79,4 +79,4 @@ void DesignOutput::commit() {
   committed_ = true;
 }
 
-}  // namespace zipfab::geometry
+}  // namespace zipfab::output

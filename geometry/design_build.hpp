@@ -1,0 +1,41 @@
+// DesignBuild: what a design kind makes of a design: its prints (plates of part meshes, each
+// with its own settings), its artifacts (files that are not printed) and its manifest part.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "geometry/design_artifact.hpp"
+#include "geometry/triangle_mesh.hpp"
+#include "profiles/settings.hpp"
+
+namespace zipfab::geometry {
+
+// One plate: one print.
+struct DesignPrint {
+  int number = 0;               // 1-based; the files are plate-<number>.*
+  profiles::Settings settings;  // this plate's own (a connector plate: 100 % infill, no pause)
+  // The plate's parts in bed coordinates (bottom at Z 0), in print order, each named for
+  // messages ("plate-2 tooth 14"); made when the plate is written, not when it is built.
+  std::function<std::vector<TriangleMesh>()> parts;
+  // The kind's fields for this plate in design.manifest.json's plates[] (segments, box, ...).
+  nlohmann::json manifest = nlohmann::json::object();
+
+  std::string stem() const { return "plate-" + std::to_string(number); }
+};
+
+struct DesignBuild {
+  std::vector<DesignPrint> prints;
+  std::vector<DesignArtifact> artifacts;
+  // The kind's part of design.manifest.json; the common keys (generator, design, source, kind,
+  // profiles, plates, artifacts, timings) are the plate loop's.
+  nlohmann::json manifest = nlohmann::json::object();
+  std::string summary;                                  // what `zipfab design` prints
+  std::vector<std::pair<std::string, double>> timings;  // seconds per stage of the kind
+};
+
+}  // namespace zipfab::geometry
