@@ -12,4 +12,5 @@ target_link_libraries(zipfab_geometry_cgal PRIVATE CGAL::CGAL zipfab_profiles Pk
 add_library(zipfab_geometry STATIC ${ZIPFAB_GEOMETRY_SOURCES}
                                    $<TARGET_OBJECTS:zipfab_geometry_cgal>)
 target_link_libraries(zipfab_geometry PUBLIC zipfab_profiles PkgConfig::CLIPPER
+                                             nlohmann_json::nlohmann_json
                                       PRIVATE Eigen3::Eigen $<LINK_ONLY:CGAL::CGAL>)

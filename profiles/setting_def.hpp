@@ -8,8 +8,9 @@ namespace zipfab::profiles {
 
 enum class SettingType { integer, real, boolean, string, choice, text, rules };
 
-// Which profile file may set a key; `slicing` keys may be set anywhere.
-enum class SettingGroup { printer, material, mesh, slicing };
+// Which profile file may set a key; `slicing` keys may be set anywhere. `sheet` keys (the sheet
+// stock and the cutter of cut sheets) have no profile file yet: a design's `set:` or --set.
+enum class SettingGroup { printer, material, mesh, slicing, sheet };
 
 struct SettingDef {
   std::string_view name;

@@ -81,6 +81,12 @@ const std::vector<SettingDef>& build_table() {
       {"retract_min_travel", T::real, G::slicing, "mm", "2", 0, 100, {}, "Travel longer than this retracts."},
       {"travel_lift", T::real, G::slicing, "mm", "0", 0, 10, {}, "Z hop on retracted travel (0 = none)."},
       {"region_rules", T::rules, G::slicing, "", "- {region: placeholder, extrude: false, wall_count: 0, infill: false, skin: false}\n" "- {region: upper, layer: 0, flow: {outer_wall: 1.0, inner_wall: bond, skin: bond, infill: " "bond}}", 0, 0, {}, "Per region (plain, lower, placeholder, upper) and optionally per layer index inside it: " "wall_count, infill, skin, extrude and flow per feature (a number or `bond`). Later rules " "win."},
+      // --- sheet (cut sheets: laser, knife or plotter) ---
+      {"sheet_width", T::real, G::sheet, "mm", "600", 10, 5000, {}, "Sheet stock size along X for cut sheets."},
+      {"sheet_depth", T::real, G::sheet, "mm", "400", 10, 5000, {}, "Sheet stock size along Y for cut sheets."},
+      {"sheet_margin", T::real, G::sheet, "mm", "5", 0, 100, {}, "Distance kept from the sheet edges."},
+      {"sheet_gap", T::real, G::sheet, "mm", "3", 0, 100, {}, "Distance between the cut paths of neighbouring pieces."},
+      {"cut_kerf", T::real, G::sheet, "mm", "0.15", 0, 5, {}, "Width the cutter removes; cut paths are offset by half of it, outward around a piece and inward in its holes (0 = none)."},
   };
   // clang-format on
   return table;
@@ -118,6 +124,8 @@ std::string_view to_string(SettingGroup group) {
       return "mesh";
     case G::slicing:
       return "slicing";
+    case G::sheet:
+      return "sheet";
   }
   return "?";
 }
@@ -165,9 +173,10 @@ std::string settings_table_markdown() {
       "edit.\n\n"
       "Layering: built-in defaults < printer profile < material profile < mesh profile < "
       "`--set key=value`. A printer file may set printer and slicing keys, a material file "
-      "material and slicing keys, a mesh file mesh and slicing keys. Unknown keys, wrong types "
+      "material and slicing keys, a mesh file mesh and slicing keys; sheet keys are set with a "
+      "design's `set:` or `--set`. Unknown keys, wrong types "
       "and values out of range are errors naming the file, line and key.\n";
-  for (auto group : {G::printer, G::material, G::mesh, G::slicing}) {
+  for (auto group : {G::printer, G::material, G::mesh, G::slicing, G::sheet}) {
     out += fmt::format(
         "\n## {}\n\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n",
         to_string(group));
@@ -198,7 +207,7 @@ std::string settings_table_markdown() {
 
 std::string settings_table_text() {
   std::string out;
-  for (auto group : {G::printer, G::material, G::mesh, G::slicing}) {
+  for (auto group : {G::printer, G::material, G::mesh, G::slicing, G::sheet}) {
     out += fmt::format("[{}]\n", to_string(group));
     for (const auto& def : build_table()) {
       if (def.group != group) continue;

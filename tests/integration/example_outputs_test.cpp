@@ -25,7 +25,8 @@ const fs::path hash_file = source_dir / "tests/integration/data/example-outputs.
 // Fields the manifests gained after the hashes were recorded: the common part of every kind.
 const std::vector<std::string> new_design_keys = {"artifacts", "timings"};
 const std::vector<std::string> new_plate_keys = {};
-const std::vector<std::string> new_settings = {};
+const std::vector<std::string> new_settings = {"sheet_width", "sheet_depth", "sheet_margin",
+                                               "sheet_gap", "cut_kerf"};
 
 std::string canonical_manifest_hash(const fs::path& file) {
   json manifest = json::parse(read_text(file));
