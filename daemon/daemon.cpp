@@ -318,9 +318,9 @@ void Daemon::prepare(JobEntry& entry) {
         record(it->second, "preparing", JobStatus::preparing);
     });
     try {
-      auto plates = JobPreparer::prepare(kind, input, options, printer, dir);
-      boost::asio::post(io_, [this, id, plates = std::move(plates)]() mutable {
-        on_prepared(id, std::move(plates));
+      auto prepared = JobPreparer::prepare(kind, input, options, printer, dir);
+      boost::asio::post(io_, [this, id, prepared = std::move(prepared)]() mutable {
+        on_prepared(id, std::move(prepared));
       });
     } catch (const std::exception& error) {
       std::string message = error.what();
@@ -329,13 +329,29 @@ void Daemon::prepare(JobEntry& entry) {
   });
 }
 
-void Daemon::on_prepared(long long id, std::vector<PlateInfo> plates) {
+void Daemon::on_prepared(long long id, PreparedJob prepared) {
   auto it = jobs_.find(id);
   if (it == jobs_.end() || it->second.job.status != JobStatus::preparing) return;
-  nlohmann::json list = nlohmann::json::array();
-  for (const auto& plate : plates) list.push_back(plate.to_json());
-  record(it->second, "prepared", JobStatus::ready, {{"plates", list}});
+  nlohmann::json plates = nlohmann::json::array();
+  for (const auto& plate : prepared.plates) plates.push_back(plate.to_json());
+  nlohmann::json artifacts = nlohmann::json::array();
+  for (const auto& artifact : prepared.artifacts) artifacts.push_back(artifact.to_json());
+  record(it->second, "prepared", JobStatus::ready,
+         {{"plates", plates},
+          {"artifacts", artifacts},
+          {"artifacts_dir", std::filesystem::absolute(prepared.artifacts_dir).string()}});
+  if (prepared.plates.empty()) {
+    finish_without_prints(it->second);
+    return;
+  }
   schedule();
+}
+
+void Daemon::finish_without_prints(JobEntry& entry) {
+  record(entry, "done", JobStatus::done,
+         {{"message",
+           fmt::format("nothing to print; {} artifact{} in {}", entry.job.artifacts.size(),
+                       entry.job.artifacts.size() == 1 ? "" : "s", entry.job.artifacts_dir)}});
 }
 
 void Daemon::on_prepare_failed(long long id, const std::string& message) {
@@ -361,6 +377,10 @@ void Daemon::schedule() {
     if (session->busy() || active_job(name)) continue;
     for (auto& [id, entry] : jobs_) {
       if (entry.job.printer != name || entry.job.status != JobStatus::ready) continue;
+      if (entry.job.plates.empty()) {  // stopped between its prepared and done events
+        finish_without_prints(entry);
+        continue;
+      }
       if (bed_clear_[name]) {
         if (auto problem = session->open_port(manifest_of(entry, 1))) {
           wait_for_printer(entry, *problem);

@@ -21,6 +21,7 @@
 #include "daemon/daemon_config.hpp"
 #include "daemon/job.hpp"
 #include "daemon/job_journal.hpp"
+#include "daemon/job_preparer.hpp"
 #include "daemon/printer_session.hpp"
 #include "daemon/systemd_notifier.hpp"
 
@@ -68,7 +69,9 @@ class Daemon : public PrinterSessionListener {
 
   // The queue.
   void prepare(JobEntry& entry);
-  void on_prepared(long long id, std::vector<PlateInfo> plates);
+  void on_prepared(long long id, PreparedJob prepared);
+  // A design whose build has no prints is done once its artifacts are written.
+  void finish_without_prints(JobEntry& entry);
   void on_prepare_failed(long long id, const std::string& message);
   void schedule();
   void wait_for_printer(JobEntry& entry, const std::string& problem);

@@ -158,6 +158,12 @@ void apply_event(Job& job, const Json& event) {
     } else if (type == "prepared") {
       job.plates.clear();
       for (const auto& item : event.at("plates")) job.plates.push_back(PlateInfo::from_json(item));
+      // Journals written before design kinds had artifacts have none.
+      job.artifacts.clear();
+      if (auto item = event.find("artifacts"); item != event.end())
+        for (const auto& artifact : *item)
+          job.artifacts.push_back(ArtifactInfo::from_json(artifact));
+      take(event, "artifacts_dir", job.artifacts_dir);
     } else if (type == "awaiting-bed-clear") {
       take(event, "plate", job.plate);
       job.pause.reset();
@@ -218,6 +224,8 @@ void apply_event(Job& job, const Json& event) {
       job.waiting_since_unix_s = 0;
     } else if (type == "requeued") {
       job.plates.clear();
+      job.artifacts.clear();
+      job.artifacts_dir.clear();
       job.plate = 0;
       take_message();
     } else if (type == "cancelled" || type == "failed" || type == "interrupted") {
@@ -323,6 +331,18 @@ PlateInfo PlateInfo::from_json(const Json& json) {
   return plate;
 }
 
+Json ArtifactInfo::to_json() const {
+  return Json{{"file", file}, {"role", role}, {"description", description}};
+}
+
+ArtifactInfo ArtifactInfo::from_json(const Json& json) {
+  ArtifactInfo artifact;
+  artifact.file = json.at("file").get<std::string>();
+  take(json, "role", artifact.role);
+  take(json, "description", artifact.description);
+  return artifact;
+}
+
 Json Job::to_json() const {
   Json pause_json = nullptr;
   if (pause) {
@@ -341,6 +361,8 @@ Json Job::to_json() const {
   }
   Json plates_json = Json::array();
   for (const auto& item : plates) plates_json.push_back(item.to_json());
+  Json artifacts_json = Json::array();
+  for (const auto& item : artifacts) artifacts_json.push_back(item.to_json());
   const PlateInfo* current = (plate >= 1 && plate <= static_cast<int>(plates.size()))
                                  ? &plates[static_cast<std::size_t>(plate - 1)]
                                  : nullptr;
@@ -373,6 +395,8 @@ Json Job::to_json() const {
       {"plates", plates_json},
       {"plate", plate},
       {"plates_total", plates.size()},
+      {"artifacts", artifacts_json},
+      {"artifacts_dir", artifacts_dir},
       {"progress",
        {{"last_acked_line", last_acked_line},
         {"last_acked_layer", last_acked_layer},

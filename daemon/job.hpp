@@ -60,6 +60,16 @@ struct PlateInfo {
   static PlateInfo from_json(const nlohmann::json& json);
 };
 
+// A file of a design that is not printed (a cut sheet, a cut list, the layout), kept in the job's
+// directory for the operator.
+struct ArtifactInfo {
+  std::string file;  // inside the job directory ("plates/sheet-1.dxf")
+  std::string role;  // "cut-sheet", "cut-list", "layout", ... (geometry/design_artifact.hpp)
+  std::string description;
+  nlohmann::json to_json() const;
+  static ArtifactInfo from_json(const nlohmann::json& json);
+};
+
 // The pause as the streamer recorded it: enough to resume after a daemon restart.
 struct PauseRecord {
   PauseReason reason = PauseReason::none;
@@ -89,6 +99,8 @@ struct Job {
   JobStatus status = JobStatus::queued;
   std::string message;  // why it paused, failed, was interrupted
   std::vector<PlateInfo> plates;
+  std::vector<ArtifactInfo> artifacts;  // what to cut, bend or read before the first plate
+  std::string artifacts_dir;            // where they are (absolute)
   int plate = 0;  // the plate printing, paused or awaiting the bed (1-based); 0 before the first
   std::optional<PauseRecord> pause;
   double waiting_since_unix_s = 0;  // when the current confirmation wait began
@@ -104,7 +116,8 @@ struct Job {
   // The job.get result of docs/control-protocol.md (without events). Besides the spec's fields:
   // pause {reason, message, layer, z, position{x,y,z,e}, relative_e, feed_mm_s, reheat_c,
   // marker_line, last_acked_line, since} or null, confirm (the job.resume confirmation it waits
-  // for, or null), waiting_since (ISO or null), options, input, plates_total. progress.percent is
+  // for, or null), waiting_since (ISO or null), options, input, plates_total, artifacts
+  // [{file, role, description}] and artifacts_dir. progress.percent is
   // of the current plate, in tenths rounded down (100 once done).
   nlohmann::json to_json() const;
   // Applies one journal event (as written by JobJournal) to the job: status, plates, pause,

@@ -55,9 +55,8 @@ PlateInfo plate_info(output::DesignOutput& out, int number, const output::Writte
   return plate;
 }
 
-std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
-                                      const nlohmann::json& options, const PrinterConfig& printer,
-                                      output::DesignOutput& out) {
+PreparedJob prepare_design(const std::filesystem::path& input, const nlohmann::json& options,
+                           const PrinterConfig& printer, output::DesignOutput& out) {
   geometry::DesignFile design = geometry::DesignFile::load(input.string());
   // The plates are packed for the bed they are printed on: this printer's profile.
   design.apply_set("printer=" + printer.profile);
@@ -69,11 +68,13 @@ std::vector<PlateInfo> prepare_design(const std::filesystem::path& input,
 
   const geometry::DesignBuild build = design.build(profiles::ProfileLoader());
   const auto written = output::PlateLoop::write(design, build, out);
-  std::vector<PlateInfo> plates;
+  PreparedJob prepared;
   for (std::size_t k = 0; k < written.plates.size(); ++k)
-    plates.push_back(
+    prepared.plates.push_back(
         plate_info(out, written.plates[k].number, written.plates[k], build.prints[k].settings));
-  return plates;
+  for (const auto& artifact : written.artifacts)
+    prepared.artifacts.push_back({"plates/" + artifact.file, artifact.role, artifact.description});
+  return prepared;
 }
 
 std::vector<PlateInfo> prepare_stl(const std::filesystem::path& input,
@@ -131,25 +132,25 @@ profiles::Settings JobPreparer::settings_for(const nlohmann::json& options,
   return profiles::ProfileLoader().load(choice);
 }
 
-std::vector<PlateInfo> JobPreparer::prepare(JobKind kind, const std::filesystem::path& input,
-                                            const nlohmann::json& options,
-                                            const PrinterConfig& printer,
-                                            const std::filesystem::path& job_dir) {
+PreparedJob JobPreparer::prepare(JobKind kind, const std::filesystem::path& input,
+                                 const nlohmann::json& options, const PrinterConfig& printer,
+                                 const std::filesystem::path& job_dir) {
   output::DesignOutput out(job_dir / "plates");
-  std::vector<PlateInfo> plates;
+  PreparedJob prepared;
   switch (kind) {
     case JobKind::design:
-      plates = prepare_design(input, options, printer, out);
+      prepared = prepare_design(input, options, printer, out);
       break;
     case JobKind::stl:
-      plates = prepare_stl(input, options, printer, out);
+      prepared.plates = prepare_stl(input, options, printer, out);
       break;
     case JobKind::gcode:
-      plates = prepare_gcode(input, options, printer, out);
+      prepared.plates = prepare_gcode(input, options, printer, out);
       break;
   }
   out.commit();
-  return plates;
+  prepared.artifacts_dir = job_dir / "plates";
+  return prepared;
 }
 
 profiles::Settings JobPreparer::plate_settings(const std::filesystem::path& manifest_path) {

@@ -1,5 +1,6 @@
-// JobPreparer: turns a job's input (design, STL, G-code) into plates with G-code and manifests in
-// the job's directory. Runs on the daemon's worker thread: the event loop never waits for it.
+// JobPreparer: turns a job's input (a design of any kind, STL, G-code) into plates with G-code and
+// manifests, and a design's artifacts, in the job's directory. Runs on the daemon's worker thread:
+// the event loop never waits for it.
 #pragma once
 
 #include <filesystem>
@@ -12,14 +13,22 @@
 
 namespace zipfab::daemon {
 
+// What preparing a job made: the plates to print and the design's other files.
+struct PreparedJob {
+  std::vector<PlateInfo> plates;        // may be empty: a design with nothing to print
+  std::vector<ArtifactInfo> artifacts;  // files relative to the job directory
+  std::filesystem::path artifacts_dir;  // <job_dir>/plates
+};
+
 class JobPreparer {
  public:
-  // Writes <job_dir>/plates/ at once (one rename; nothing half-written on error) and returns
-  // the plates, their files named relative to job_dir. Throws InputError for input the
-  // pipeline refuses (the message names the file, key or line), std::exception otherwise.
-  static std::vector<PlateInfo> prepare(JobKind kind, const std::filesystem::path& input,
-                                        const nlohmann::json& options, const PrinterConfig& printer,
-                                        const std::filesystem::path& job_dir);
+  // Writes <job_dir>/plates/ at once (one rename; nothing half-written on error): the plates
+  // and a design's artifacts, their files named relative to job_dir. Throws InputError for
+  // input the pipeline refuses (the message names the file, key or line), std::exception
+  // otherwise.
+  static PreparedJob prepare(JobKind kind, const std::filesystem::path& input,
+                             const nlohmann::json& options, const PrinterConfig& printer,
+                             const std::filesystem::path& job_dir);
 
   // The settings a plate was sliced with, rebuilt from its manifest (the streamer's park
   // position, temperatures and line limits): exact, whatever profiles changed since.

@@ -12,8 +12,9 @@ bool JobStateMachine::allowed(JobStatus from, JobStatus to) {
     case S::preparing:
       return to == S::ready || to == S::failed || to == S::cancelled || to == S::queued;
     case S::ready:
-      return to == S::printing || to == S::awaiting_bed_clear || to == S::cancelled ||
-             to == S::failed;
+      // done: a design with nothing to print (its artifacts are all there is).
+      return to == S::printing || to == S::awaiting_bed_clear || to == S::done ||
+             to == S::cancelled || to == S::failed;
     case S::printing:
       return to == S::printing || to == S::paused || to == S::awaiting_bed_clear || to == S::done ||
              to == S::cancelled || to == S::failed || to == S::interrupted;

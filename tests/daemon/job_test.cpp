@@ -124,7 +124,7 @@ TEST(JobStateMachine, FullMatrix) {
   const std::vector<std::string> expected{
       "0100000100",  // queued
       "1010000110",  // preparing
-      "0001010110",  // ready
+      "0001011110",  // ready (done: nothing to print)
       "0001111111",  // printing
       "0001000111",  // paused
       "0001000110",  // awaiting-bed-clear
@@ -491,4 +491,59 @@ TEST(JobApply, MalformedEnvelopeIsNamedNotCrashed) {
     EXPECT_STREQ(error.what(),
                  "job 3: journal event 0 (started): queued → printing is not a job transition");
   }
+}
+
+TEST(JobApply, AnOldPreparedEventWithoutArtifactsStillGivesThePlates) {
+  // As zipfabd wrote it before design kinds: plates with their G-code, nothing else.
+  const Json old = Json::parse(
+      R"({"seq":3,"time":"2026-12-15T05:01:02.345Z","job":7,"event":"prepared","state":"ready",
+          "plates":[{"number":1,"gcode":"plates/plate-1.gcode","manifest":"plates/plate-1.manifest.json",
+                     "layers":20,"commands":9876,"mesh_pause_after_layer":2,
+                     "estimated_time_s":3240.0,"filament_g":11.2}]})");
+  Job job;
+  job.apply(submitted());
+  job.apply(event(2, "preparing", "preparing"));
+  job.apply(old);
+  EXPECT_EQ(job.status, JobStatus::ready);
+  ASSERT_EQ(job.plates.size(), 1u);
+  EXPECT_EQ(job.plates[0].gcode, "plates/plate-1.gcode");
+  EXPECT_EQ(job.plates[0].commands, 9876u);
+  EXPECT_EQ(job.plates[0].mesh_pause_after_layer, 2);
+  EXPECT_TRUE(job.artifacts.empty());
+  EXPECT_EQ(job.to_json()["artifacts"], Json::array());
+  EXPECT_EQ(job.to_json()["artifacts_dir"], "");
+}
+
+TEST(JobApply, ADesignWithOnlyArtifactsIsDoneAfterItsPreparedEvent) {
+  Job job;
+  job.apply(submitted());
+  job.apply(event(2, "preparing", "preparing"));
+  job.apply(event(3, "prepared", "ready",
+                  {{"plates", Json::array()},
+                   {"artifacts",
+                    {{{"file", "plates/sheet-1.dxf"}, {"role", "cut-sheet"}, {"description", "x"}},
+                     {{"file", "plates/boxes.csv"}, {"role", "cut-list"}, {"description", "y"}}}},
+                   {"artifacts_dir", "/var/lib/zipfab/jobs/000007/plates"}}));
+  ASSERT_EQ(job.artifacts.size(), 2u);
+  EXPECT_EQ(job.artifacts[0].file, "plates/sheet-1.dxf");
+  EXPECT_EQ(job.artifacts[1].role, "cut-list");
+  job.apply(
+      event(4, "done", "done",
+            {{"message", "nothing to print; 2 artifacts in /var/lib/zipfab/jobs/000007/plates"}}));
+  EXPECT_EQ(job.status, JobStatus::done);
+  const Json json = job.to_json();
+  EXPECT_EQ(json["artifacts"].size(), 2u);
+  EXPECT_EQ(json["artifacts"][0]["description"], "x");
+  EXPECT_EQ(json["artifacts_dir"], "/var/lib/zipfab/jobs/000007/plates");
+  EXPECT_EQ(json["plates_total"], 0);
+  EXPECT_EQ(json["progress"]["percent"], 100);
+  // A requeue forgets them with the plates.
+  Job again;
+  again.apply(submitted());
+  again.apply(event(2, "preparing", "preparing"));
+  again.apply(event(3, "prepared", "preparing",
+                    {{"plates", Json::array()},
+                     {"artifacts", {{{"file", "plates/a.csv"}, {"role", "cut-list"}}}}}));
+  again.apply(event(4, "requeued", "queued"));
+  EXPECT_TRUE(again.artifacts.empty());
 }

@@ -121,6 +121,7 @@ std::string JobFollow::summary(const nlohmann::json& job, const std::string& jou
                                 json_text(job, "status"), json_text(job, "name"),
                                 json_member(job, "plates").size());
   if (!json_text(job, "message").empty()) out += "  " + json_text(job, "message") + "\n";
+  for (const auto& line : artifact_lines(job)) out += "  " + line + "\n";
   std::uint64_t resends = 0, commands = 0;
   for (const auto& event : events) {
     const std::string type = json_text(event, "event");

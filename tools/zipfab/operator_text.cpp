@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <ctime>
+#include <filesystem>
 
 #include "daemon/utc_time.hpp"
 
@@ -284,6 +285,24 @@ std::vector<std::string> printer_block(const Json& printer_status, const std::st
   return lines;
 }
 
+std::vector<std::string> artifact_lines(const Json& job) {
+  const Json& artifacts = member(job, "artifacts");
+  if (!artifacts.is_array() || artifacts.empty()) return {};
+  std::vector<std::string> lines = {fmt::format("artifacts in {}:", text(job, "artifacts_dir"))};
+  std::vector<std::vector<std::string>> rows;
+  std::size_t file_width = 0, role_width = 0;
+  for (const auto& artifact : artifacts) {
+    rows.push_back({std::filesystem::path(text(artifact, "file")).filename().string(),
+                    text(artifact, "role"), text(artifact, "description")});
+    file_width = std::max(file_width, rows.back()[0].size());
+    role_width = std::max(role_width, rows.back()[1].size());
+  }
+  for (const auto& row : rows)
+    lines.push_back(
+        fmt::format("  {:<{}}  {:<{}}  {}", row[0], file_width, row[1], role_width, row[2]));
+  return lines;
+}
+
 std::string event_words(const Json& event) {
   std::string type = text(event, "event");
   if (type == "submitted") {
@@ -299,6 +318,7 @@ std::string event_words(const Json& event) {
   if (type == "prepared") {
     std::vector<std::string> parts;
     const Json& plates = member(event, "plates");
+    if (plates.is_array() && plates.empty()) parts.push_back("nothing to print");
     if (plates.is_array()) {
       for (const auto& plate : plates) {
         std::string mesh_part;
@@ -311,6 +331,14 @@ std::string event_words(const Json& event) {
                                     duration_text(number(plate, "estimated_time_s")),
                                     number(plate, "filament_g")));
       }
+    }
+    const Json& artifacts = member(event, "artifacts");
+    if (artifacts.is_array() && !artifacts.empty()) {
+      std::vector<std::string> files;
+      for (const auto& artifact : artifacts)
+        files.push_back(fmt::format("{} ({})", text(artifact, "file"), text(artifact, "role")));
+      parts.push_back(fmt::format("{} artifact{}: {}", artifacts.size(),
+                                  artifacts.size() == 1 ? "" : "s", join(files, ", ")));
     }
     return join(parts, "; ");
   }

@@ -56,6 +56,11 @@ std::string plate_layer_text(const nlohmann::json& job);
 std::vector<std::string> printer_block(const nlohmann::json& printer_status,
                                        const std::string& mesh);
 
+// A job's artifacts (job.get result: files that are not printed, to cut, bend or read before
+// the first plate): "artifacts in DIR:" and one "  FILE  ROLE  DESCRIPTION" line each; none
+// without artifacts.
+std::vector<std::string> artifact_lines(const nlohmann::json& job);
+
 // A journal event's interesting fields: "mesh at layer 2, Z 0.900 (X 120.000 Y 100.000)",
 // "mesh-placed by alice (uid 1000) after 42 s".
 std::string event_words(const nlohmann::json& event);

@@ -63,10 +63,12 @@ std::vector<std::string> StatusWatch::snapshot(daemon::ControlClient& client,
   std::vector<std::string> lines;
   for (const auto& name : printer_names(client, printer)) {
     Json status = printer_status(client, name);
-    std::string mesh;
-    if (long long id = job_id_of(status); id > 0) mesh = mesh_name(get_job(client, id));
+    Json job;
+    if (long long id = job_id_of(status); id > 0) job = get_job(client, id);
     if (!lines.empty()) lines.push_back("");
-    for (auto& line : printer_block(status, mesh)) lines.push_back(std::move(line));
+    for (auto& line : printer_block(status, mesh_name(job))) lines.push_back(std::move(line));
+    // What to cut or bend before (or while) the plates print.
+    for (auto& line : artifact_lines(job)) lines.push_back("  " + line);
   }
   return lines;
 }
