@@ -10,8 +10,11 @@ target_link_libraries(zipfab_daemon PUBLIC zipfab_output zipfab_printer zipfab_g
                                      Boost::boost PkgConfig::SYSTEMD)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main/zipfabd_main.cpp)
+  # zipfabd's command line as a library: its main calls it, and so does zipfabd-test-kinds.
+  add_library(zipfabd_program STATIC main/zipfabd_program.cpp)
+  target_link_libraries(zipfabd_program PUBLIC zipfab_daemon CLI11::CLI11)
   add_executable(zipfabd main/zipfabd_main.cpp)
-  target_link_libraries(zipfabd PRIVATE zipfab_daemon CLI11::CLI11)
+  target_link_libraries(zipfabd PRIVATE zipfabd_program)
   install(TARGETS zipfabd RUNTIME DESTINATION bin)
 endif()
 

@@ -244,6 +244,7 @@ void apply_event(Job& job, const Json& event) {
       take(event, "plate", job.plate);
       take_progress();
     } else if (type == "done") {
+      take_message();  // "2 plate(s) printed", "nothing to print; 3 artifacts in …"
       job.pause.reset();
       job.waiting_since_unix_s = 0;
     }

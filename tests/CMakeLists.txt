@@ -35,6 +35,24 @@ if(TARGET zipfabd)
   endif()
 endif()
 
+# The tests' design kinds (tests/kinds/, each a folder and a line in test_kinds.cpp) and the CLI
+# and daemon with them registered, zipfab-test-kinds and zipfabd-test-kinds: a kind that only the
+# tests know goes through `zipfab design` and zipfabd like any other (tests/kinds_e2e/).
+if(TARGET zipfabd_program AND TARGET zipfab_cli)
+  file(GLOB_RECURSE ZIPFAB_TEST_KIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinds/*.cpp)
+  list(FILTER ZIPFAB_TEST_KIND_SOURCES EXCLUDE REGEX "/kinds/main/")
+  add_library(zipfab_test_kinds STATIC ${ZIPFAB_TEST_KIND_SOURCES})
+  target_link_libraries(zipfab_test_kinds PUBLIC zipfab_geometry)
+  add_executable(zipfab-test-kinds kinds/main/zipfab_test_kinds_main.cpp)
+  target_link_libraries(zipfab-test-kinds PRIVATE zipfab_test_kinds zipfab_cli)
+  add_executable(zipfabd-test-kinds kinds/main/zipfabd_test_kinds_main.cpp)
+  target_link_libraries(zipfabd-test-kinds PRIVATE zipfab_test_kinds zipfabd_program)
+  zipfab_test_program(zipfab_kinds_e2e_tests kinds_e2e zipfab_daemon)
+  if(TARGET zipfab_kinds_e2e_tests)
+    add_dependencies(zipfab_kinds_e2e_tests zipfab-test-kinds zipfabd-test-kinds zipfab zipfab-sim)
+  endif()
+endif()
+
 # End-to-end tests run the built executables (zipfab, zipfab-sim) as a user would.
 zipfab_test_program(zipfab_integration_tests integration zipfab_printer nlohmann_json::nlohmann_json)
 if(TARGET zipfab_integration_tests)

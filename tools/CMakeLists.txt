@@ -1,16 +1,19 @@
-# The operator CLI: one file per subcommand under tools/zipfab/.
+# The operator CLI: one file per subcommand under tools/zipfab/, as a library (zipfab_program)
+# that zipfab's main calls, and so does the tests' zipfab-test-kinds.
 file(GLOB ZIPFAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab/*.cpp)
-add_executable(zipfab ${ZIPFAB_CLI_SOURCES})
-target_link_libraries(zipfab PRIVATE zipfab_output zipfab_printer zipfab_geometry zipfab_profiles CLI11::CLI11
-                                     nlohmann_json::nlohmann_json)
+add_library(zipfab_cli STATIC ${ZIPFAB_CLI_SOURCES})
+target_link_libraries(zipfab_cli PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
+                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
 if(TARGET zipfab_printer_sim)
-  target_link_libraries(zipfab PRIVATE zipfab_printer_sim)
+  target_link_libraries(zipfab_cli PUBLIC zipfab_printer_sim)
 endif()
 # The control-socket client (zipfab submit, status, resume, tui, ...) and the TUI's curses.
 pkg_check_modules(NCURSES REQUIRED IMPORTED_TARGET ncursesw)
 if(TARGET zipfab_daemon)
-  target_link_libraries(zipfab PRIVATE zipfab_daemon PkgConfig::NCURSES)
+  target_link_libraries(zipfab_cli PUBLIC zipfab_daemon PkgConfig::NCURSES)
 endif()
+add_executable(zipfab zipfab_main.cpp)
+target_link_libraries(zipfab PRIVATE zipfab_cli)
 install(TARGETS zipfab RUNTIME DESTINATION bin)
 
 # The simulated printer executable, when its library exists.

@@ -67,6 +67,12 @@ class DaemonFixture {
            std::to_string(time_scale) + ", heat_time_scale: 0" + extra + "}\n";
   }
 
+  // Runs these instead of build/daemon/zipfabd and build/tools/zipfab (the tests' kinds).
+  void use_binaries(std::filesystem::path zipfabd, std::filesystem::path zipfab) {
+    zipfabd_ = std::move(zipfabd);
+    zipfab_ = std::move(zipfab);
+  }
+
   // Starts zipfabd and waits until its socket answers.
   void start() {
     const auto log = dir_ / "zipfabd.log";
@@ -76,7 +82,7 @@ class DaemonFixture {
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
       ::setpgid(0, 0);
-      const std::string binary = zipfabd_binary().string();
+      const std::string binary = zipfabd_.string();
       const std::string config = config_.string();
       ::execl(binary.c_str(), binary.c_str(), "--config", config.c_str(),
               static_cast<char*>(nullptr));
@@ -124,7 +130,7 @@ class DaemonFixture {
 
   // `zipfab ARGS` against this daemon.
   CliResult cli(const std::string& arguments) const {
-    return run_shell("ZIPFAB_SOCKET=" + socket_.string() + " " + zipfab_binary().string() + " " +
+    return run_shell("ZIPFAB_SOCKET=" + socket_.string() + " " + zipfab_.string() + " " +
                      arguments);
   }
 
@@ -189,6 +195,7 @@ class DaemonFixture {
 
  private:
   std::filesystem::path dir_, state_, socket_, config_;
+  std::filesystem::path zipfabd_ = zipfabd_binary(), zipfab_ = zipfab_binary();
   pid_t pid_ = -1;
 };
 

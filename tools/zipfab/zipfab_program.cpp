@@ -1,4 +1,6 @@
 // zipfab: the operator's command line. Thin: every command calls the libraries.
+#include "tools/zipfab/zipfab_program.hpp"
+
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -6,8 +8,9 @@
 #include "profiles/input_error.hpp"
 #include "tools/zipfab/commands.hpp"
 
-int main(int argc, char** argv) {
-  using namespace zipfab::cli;
+namespace zipfab::cli {
+
+int zipfab_program(int argc, char** argv) {
   CLI::App app{"zipfab: slice, embed a mesh, and print with a pause for the fabric"};
   app.require_subcommand(1);
   CommandBody body;
@@ -44,3 +47,5 @@ int main(int argc, char** argv) {
     return exit_failure;
   }
 }
+
+}  // namespace zipfab::cli
