@@ -26,7 +26,7 @@ find_package(GTest REQUIRED)
 find_package(CGAL REQUIRED)                  # CGAL::CGAL, only in geometry/cgal/ (see there)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # Eigen3::Eigen; NO_MODULE: not CGAL's FindEigen3
 
-# Headers are included from the repository root: #include "geometry/mesh.hpp".
+# Headers are included from the repository root: #include "geometry/slicer.hpp".
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(profiles)
