@@ -50,6 +50,13 @@ void DesignOutput::write_text(const std::string& name, const std::string& text) 
   if (!out) throw std::runtime_error(fmt::format("{}: cannot write", (directory_ / name).string()));
 }
 
+void DesignOutput::supersedes(std::vector<std::string> names) {
+  for (auto& name : names)
+    // Only plain names inside the directory: never a path out of it.
+    if (!name.empty() && name.find('/') == std::string::npos && name != "." && name != "..")
+      superseded_.push_back(std::move(name));
+}
+
 void DesignOutput::commit() {
   std::error_code error;
   if (!fs::exists(directory_)) {
@@ -63,10 +70,14 @@ void DesignOutput::commit() {
   if (!fs::is_directory(directory_))
     throw std::runtime_error(fmt::format("{}: exists and is not a directory", directory_.string()));
   static const std::regex plate_file(R"(plate-\d+\.(stl|gcode|manifest\.json))");
+  const auto written = [&](const std::string& name) {
+    return std::find(names_.begin(), names_.end(), name) != names_.end();
+  };
   for (const auto& item : fs::directory_iterator(directory_, error)) {
     const std::string name = item.path().filename().string();
-    if (std::regex_match(name, plate_file) &&
-        std::find(names_.begin(), names_.end(), name) == names_.end())
+    const bool superseded =
+        std::find(superseded_.begin(), superseded_.end(), name) != superseded_.end();
+    if ((std::regex_match(name, plate_file) || superseded) && !written(name))
       fs::remove(item.path(), error);
   }
   for (const auto& name : names_) {

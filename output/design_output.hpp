@@ -19,9 +19,13 @@ class DesignOutput {
   std::filesystem::path path(const std::string& name);
   void write_text(const std::string& name, const std::string& text);
 
+  // Files an earlier run wrote into the directory that this run replaces: those it does not
+  // write again are removed at commit (a cut sheet that is no longer made must not be cut).
+  void supersedes(std::vector<std::string> names);
+
   // A new directory: one rename of the whole temporary directory. An existing one: each file is
   // renamed into it (each appears whole), and plate files of an earlier run that this one did
-  // not write are removed.
+  // not write, and the superseded ones, are removed.
   void commit();
   const std::filesystem::path& directory() const { return directory_; }
 
@@ -29,6 +33,7 @@ class DesignOutput {
   std::filesystem::path directory_;
   std::filesystem::path temp_;
   std::vector<std::string> names_;
+  std::vector<std::string> superseded_;
   bool committed_ = false;
 };
 

@@ -83,6 +83,21 @@ Json manifest_json(const geometry::DesignFile& design, const geometry::DesignBui
   return manifest;
 }
 
+// The files the design manifest of an earlier run in the same directory lists, if there is one.
+std::vector<std::string> files_of_earlier_run(const DesignOutput& out) {
+  std::ifstream in(out.directory() / PlateLoop::manifest_file);
+  const Json manifest = in ? Json::parse(in, nullptr, false) : Json();
+  std::vector<std::string> files;
+  if (!manifest.is_object()) return files;
+  for (const char* list : {"plates", "artifacts"})
+    if (auto items = manifest.find(list); items != manifest.end() && items->is_array())
+      for (const auto& item : *items)
+        for (const char* key : {"stl", "gcode", "manifest", "file"})
+          if (auto name = item.find(key); name != item.end() && name->is_string())
+            files.push_back(name->get<std::string>());
+  return files;
+}
+
 }  // namespace
 
 WrittenPlate PlateLoop::write_gcode(const geometry::LayerStack& stack,
@@ -111,6 +126,7 @@ WrittenDesign PlateLoop::write(const geometry::DesignFile& design,
                                PlateLoopOptions options) {
   WrittenDesign written;
   written.timings = build.timings;
+  out.supersedes(files_of_earlier_run(out));
   Json manifest = manifest_json(design, build);
   Json plates = Json::array();
   for (const auto& print : build.prints) {

@@ -114,5 +114,36 @@ TEST(PlateLoop, WithoutGcodeOnlyThePlateStlsAndArtifacts) {
   EXPECT_EQ(written.manifest["artifacts"].size(), 2u);
 }
 
+TEST(PlateLoop, ARunIntoTheSameDirectoryRemovesWhatTheLastOneWroteAndThisOneDoesNot) {
+  const auto design =
+      geometry::DesignFile::load(std::string(ZIPFAB_SOURCE_DIR) + "/examples/table-leg.yaml");
+  const fs::path dir = fresh_dir("superseded") / "out";
+  // A build of the same design with one artifact more, as if an earlier version cut two sheets.
+  geometry::DesignBuild first;
+  first.artifacts.push_back(
+      geometry::DesignArtifact::text("sheet-2.dxf", geometry::ArtifactRole::cut_sheet,
+                                     "the second sheet", [] { return "0\nEOF\n"; }));
+  first.artifacts.push_back(
+      geometry::DesignArtifact::text("sheet-1.dxf", geometry::ArtifactRole::cut_sheet,
+                                     "the first sheet", [] { return "0\nEOF\n"; }));
+  {
+    DesignOutput out(dir);
+    PlateLoop::write(design, first, out);
+    out.commit();
+  }
+  std::ofstream(dir / "notes.txt") << "mine";
+  geometry::DesignBuild second;
+  second.artifacts.push_back(first.artifacts[1]);
+  {
+    DesignOutput out(dir);
+    PlateLoop::write(design, second, out);
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(dir / "sheet-1.dxf"));
+  EXPECT_FALSE(fs::exists(dir / "sheet-2.dxf"));  // no longer made: it must not be cut
+  EXPECT_TRUE(fs::exists(dir / "notes.txt"));     // not ours
+  EXPECT_EQ(read_json(dir / "design.manifest.json")["artifacts"].size(), 1u);
+}
+
 }  // namespace
 }  // namespace zipfab::output
