@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "geometry/xml_text.hpp"
+
 namespace zipfab::geometry {
 
 namespace {
@@ -21,21 +23,6 @@ std::string path_data(const Polygons2& polygons, const Rigid2& move, double dept
   return d;
 }
 
-std::string escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string LayoutSvg::render(const LayoutText& text, const std::vector<Plate>& plates,
@@ -49,10 +36,10 @@ std::string LayoutSvg::render(const LayoutText& text, const std::vector<Plate>& 
       "viewBox=\"0 0 {0:.1f} "
       "{1:.1f}\" font-family=\"sans-serif\">\n"
       "<title>{2}</title>\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n",
-      total_w, total_h, escape(text.title));
+      total_w, total_h, xml_text(text.title));
   out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"7\">{}: {} plate{}, {}</text>\n",
-                     spacing, 14.0, escape(text.title), plates.size(),
-                     plates.size() == 1 ? "" : "s", escape(text.caption));
+                     spacing, 14.0, xml_text(text.title), plates.size(),
+                     plates.size() == 1 ? "" : "s", xml_text(text.caption));
   // Colour groups: the first two are a StructCurve's chains A and B.
   const char* fill[3] = {"#e8a0a0", "#a0b8e8", "#a8d8a8"};
   const char* stroke[3] = {"#902020", "#203c90", "#206020"};
@@ -88,7 +75,7 @@ std::string LayoutSvg::render(const LayoutText& text, const std::vector<Plate>& 
         out += fmt::format(
             "<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"3\" text-anchor=\"middle\" "
             "dominant-baseline=\"middle\">{}</text>\n",
-            p.x, bed.depth - p.y, escape(piece.label));
+            p.x, bed.depth - p.y, xml_text(piece.label));
       }
       // The mesh area over the outlines, drawn over them: that is where the operator lays it.
       if (!item.mesh_area.empty())
@@ -101,12 +88,12 @@ std::string LayoutSvg::render(const LayoutText& text, const std::vector<Plate>& 
       out += fmt::format(
           "<text x=\"{:.2f}\" y=\"{:.2f}\" font-size=\"4.5\" fill=\"{}\" "
           "font-weight=\"bold\">{}</text>\n",
-          b.min_x, bed.depth - b.max_y - 1.5, stroke[style], escape(item.label));
+          b.min_x, bed.depth - b.max_y - 1.5, stroke[style], xml_text(item.label));
     }
     out += "</g>\n";
   }
   out += fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"4\" fill=\"#555\">{}</text>\n",
-                     spacing, total_h - 8, escape(text.legend));
+                     spacing, total_h - 8, xml_text(text.legend));
   out += "</svg>\n";
   return out;
 }

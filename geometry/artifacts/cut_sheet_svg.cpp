@@ -3,25 +3,11 @@
 #include <fmt/format.h>
 
 #include "geometry/artifacts/cut_sheet_dxf.hpp"
+#include "geometry/xml_text.hpp"
 
 namespace zipfab::geometry {
 
 namespace {
-
-std::string escaped(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '<')
-      out += "&lt;";
-    else if (c == '>')
-      out += "&gt;";
-    else if (c == '&')
-      out += "&amp;";
-    else
-      out += c;
-  }
-  return out;
-}
 
 // Sheet coordinates have y up; SVG's go down.
 std::string path_data(const Polyline2& points, double depth, bool closed) {
@@ -62,7 +48,7 @@ std::string CutSheetSvg::render(const CutSheet& sheet, const std::string& title)
       "stroke-dasharray=\"4 2\">\n{5}</g>\n"
       "</svg>\n",
       w, d,
-      escaped(fmt::format("{}: sheet {} (kerf {:g} mm)", title, sheet.number, sheet.stock.kerf)),
+      xml_text(fmt::format("{}: sheet {} (kerf {:g} mm)", title, sheet.number, sheet.stock.kerf)),
       cut, engrave, fold);
 }
 
