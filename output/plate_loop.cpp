@@ -2,10 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <stdexcept>
+#include <thread>
 
 #include "geometry/plate_slicer.hpp"
 #include "geometry/stl_writer.hpp"
@@ -28,25 +32,99 @@ double rounded(double value, double scale) {
   return std::round(value * scale) / scale;
 }
 
+// Where one plate's files go. They are registered with the output by the calling thread:
+// DesignOutput is not shared between the threads that write plates.
+struct PlateFiles {
+  std::string stem;
+  std::filesystem::path stl, gcode, manifest;
+};
+
+PlateFiles files_of(const std::string& stem, DesignOutput& out, bool gcode) {
+  PlateFiles files{stem, out.path(stem + ".stl"), {}, {}};
+  if (gcode) {
+    files.gcode = out.path(stem + ".gcode");
+    files.manifest = out.path(printer::PrintManifest::file_name(stem));
+  }
+  return files;
+}
+
+WrittenPlate write_gcode_to(const geometry::LayerStack& stack, const profiles::Settings& settings,
+                            const PlateFiles& files, const std::string& input_sha256) {
+  WrittenPlate plate;
+  plate.gcode = files.gcode.filename().string();
+  std::ofstream file(files.gcode, std::ios::binary);
+  const auto summary = printer::GcodeWriter(settings).write(stack, file);
+  file.close();
+  if (!file) throw std::runtime_error(fmt::format("{}: cannot write", plate.gcode));
+  plate.manifest = files.manifest.filename().string();
+  const auto manifest =
+      printer::PrintManifest::make(stack, settings, summary, input_sha256, plate.gcode);
+  std::ofstream text(files.manifest, std::ios::binary);
+  text << manifest.dump(2) << "\n";
+  text.close();
+  if (!text) throw std::runtime_error(fmt::format("{}: cannot write", plate.manifest));
+  plate.layers = static_cast<int>(stack.layers.size());
+  if (stack.mesh_pause) plate.mesh_pause_after_layer = stack.mesh_pause->after_layer;
+  plate.filament_mm = rounded(summary.filament_mm, 10);
+  plate.filament_g = rounded(summary.filament_g, 100);
+  plate.estimated_time_s = std::round(summary.estimated_time_s);
+  return plate;
+}
+
 // The plate's STL (its parts in one file), then with G-code: sliced, written, its manifest.
-WrittenPlate write_plate(const geometry::DesignPrint& print, DesignOutput& out, bool gcode) {
-  const std::string stem = print.stem();
+WrittenPlate write_plate(const geometry::DesignPrint& print, const PlateFiles& files) {
   const std::vector<geometry::TriangleMesh> parts = print.parts();
-  const std::string stl = stem + ".stl";
   {
-    geometry::TriangleMesh mesh(stl);
+    geometry::TriangleMesh mesh(files.stl.filename().string());
     for (const auto& part : parts) mesh.append(part);
-    geometry::StlWriter::write_binary(mesh, out.path(stl).string());
+    geometry::StlWriter::write_binary(mesh, files.stl.string());
   }
   WrittenPlate plate;
-  if (gcode) {
+  if (!files.gcode.empty()) {
     const auto stack = geometry::PlateSlicer::slice(parts, print.settings);
-    plate = PlateLoop::write_gcode(stack, print.settings, stem,
-                                   printer::Sha256::file_hex(out.path(stl)), out);
+    plate = write_gcode_to(stack, print.settings, files, printer::Sha256::file_hex(files.stl));
   }
   plate.number = print.number;
-  plate.stl = stl;
+  plate.stl = files.stl.filename().string();
   return plate;
+}
+
+// Plates are independent prints: they are written on up to one thread per core, each writing
+// only its own files, and gathered in plate order; the first plate that failed (in plate order)
+// throws, and no new plate starts after a failure.
+std::vector<WrittenPlate> write_plates(const std::vector<geometry::DesignPrint>& prints,
+                                       DesignOutput& out, PlateLoopOptions options,
+                                       std::vector<double>& seconds) {
+  const std::size_t count = prints.size();
+  std::vector<PlateFiles> files;
+  for (const auto& print : prints) files.push_back(files_of(print.stem(), out, options.gcode));
+  std::vector<WrittenPlate> plates(count);
+  std::vector<std::exception_ptr> errors(count);
+  seconds.assign(count, 0);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> failed{false};
+  const auto work = [&] {
+    for (std::size_t k; !failed && (k = next++) < count;) {
+      const auto start = Clock::now();
+      try {
+        plates[k] = write_plate(prints[k], files[k]);
+      } catch (...) {
+        errors[k] = std::current_exception();
+        failed = true;
+      }
+      seconds[k] = seconds_since(start);
+    }
+  };
+  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+  threads =
+      static_cast<unsigned>(std::clamp<std::size_t>(threads, 1, std::max<std::size_t>(count, 1)));
+  std::vector<std::thread> workers;
+  for (unsigned t = 1; t < threads; ++t) workers.emplace_back(work);
+  work();
+  for (auto& worker : workers) worker.join();
+  for (const auto& error : errors)
+    if (error) std::rethrow_exception(error);
+  return plates;
 }
 
 // The kind's fields of the plate and what the loop wrote.
@@ -103,22 +181,7 @@ std::vector<std::string> files_of_earlier_run(const DesignOutput& out) {
 WrittenPlate PlateLoop::write_gcode(const geometry::LayerStack& stack,
                                     const profiles::Settings& settings, const std::string& stem,
                                     const std::string& input_sha256, DesignOutput& out) {
-  WrittenPlate plate;
-  plate.gcode = stem + ".gcode";
-  std::ofstream file(out.path(plate.gcode), std::ios::binary);
-  const auto summary = printer::GcodeWriter(settings).write(stack, file);
-  file.close();
-  if (!file) throw std::runtime_error(fmt::format("{}: cannot write", plate.gcode));
-  plate.manifest = printer::PrintManifest::file_name(stem);
-  const auto manifest =
-      printer::PrintManifest::make(stack, settings, summary, input_sha256, plate.gcode);
-  out.write_text(plate.manifest, manifest.dump(2) + "\n");
-  plate.layers = static_cast<int>(stack.layers.size());
-  if (stack.mesh_pause) plate.mesh_pause_after_layer = stack.mesh_pause->after_layer;
-  plate.filament_mm = rounded(summary.filament_mm, 10);
-  plate.filament_g = rounded(summary.filament_g, 100);
-  plate.estimated_time_s = std::round(summary.estimated_time_s);
-  return plate;
+  return write_gcode_to(stack, settings, files_of(stem, out, true), input_sha256);
 }
 
 WrittenDesign PlateLoop::write(const geometry::DesignFile& design,
@@ -128,12 +191,12 @@ WrittenDesign PlateLoop::write(const geometry::DesignFile& design,
   written.timings = build.timings;
   out.supersedes(files_of_earlier_run(out));
   Json manifest = manifest_json(design, build);
+  std::vector<double> seconds;
+  written.plates = write_plates(build.prints, out, options, seconds);
   Json plates = Json::array();
-  for (const auto& print : build.prints) {
-    const auto start = Clock::now();
-    written.plates.push_back(write_plate(print, out, options.gcode));
-    plates.push_back(plate_json(print, written.plates.back()));
-    written.timings.push_back({print.stem(), seconds_since(start)});
+  for (std::size_t k = 0; k < build.prints.size(); ++k) {
+    plates.push_back(plate_json(build.prints[k], written.plates[k]));
+    written.timings.push_back({build.prints[k].stem(), seconds[k]});
   }
   manifest["plates"] = std::move(plates);
 

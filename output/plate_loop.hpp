@@ -17,7 +17,8 @@
 namespace zipfab::output {
 
 struct PlateLoopOptions {
-  bool gcode = true;  // false: stop at the plate STLs (`zipfab design --no-gcode`)
+  bool gcode = true;     // false: stop at the plate STLs (`zipfab design --no-gcode`)
+  unsigned threads = 0;  // plates written at once; 0: one per core (the files are the same)
 };
 
 // One written plate; file names are inside the output directory.

@@ -9,6 +9,7 @@
 #include "geometry/cgal/mesh_solid.hpp"
 #include "geometry/mesh_check.hpp"
 #include "geometry/mesh_topology.hpp"
+#include "geometry/prism_builder.hpp"
 #include "geometry/stl_reader.hpp"
 #include "output/plate_loop.hpp"
 #include "printer/print_hash.hpp"
@@ -62,9 +63,10 @@ TEST(PlateLoop, WritesEveryPrintArtifactAndTheDesignManifest) {
   EXPECT_EQ(m["artifacts"][1]["role"], "layout");
   std::vector<std::string> stages;
   for (const auto& t : m["timings"]) stages.push_back(t["stage"]);
-  EXPECT_THAT(stages, ::testing::ElementsAre("spline and frames", "template", "template check",
-                                             "curvature limit", "chain", "flattening", "clearance",
-                                             "segments", "plates", "plate-1", "artifacts"));
+  EXPECT_THAT(stages,
+              ::testing::ElementsAre("spline and frames", "template", "template check",
+                                     "curvature limit", "chain", "flattening", "clearance",
+                                     "segments", "plates", "manifest", "plate-1", "artifacts"));
   // The plate: the kind's fields and the loop's, which agree with the plate's own manifest.
   const json& plate = m["plates"][0];
   EXPECT_EQ(plate["number"], 1);
@@ -143,6 +145,38 @@ TEST(PlateLoop, ARunIntoTheSameDirectoryRemovesWhatTheLastOneWroteAndThisOneDoes
   EXPECT_FALSE(fs::exists(dir / "sheet-2.dxf"));  // no longer made: it must not be cut
   EXPECT_TRUE(fs::exists(dir / "notes.txt"));     // not ours
   EXPECT_EQ(read_json(dir / "design.manifest.json")["artifacts"].size(), 1u);
+}
+
+TEST(PlateLoop, AFailingPlateFailsTheWriteWithItsErrorAndNothingIsCommitted) {
+  const auto design =
+      geometry::DesignFile::load(std::string(ZIPFAB_SOURCE_DIR) + "/examples/table-leg.yaml");
+  const profiles::ProfileLoader loader;
+  profiles::Settings settings = design.settings(loader);
+  settings.set("center_part", false, "test");
+  geometry::DesignBuild build;
+  for (int number = 1; number <= 3; ++number) {
+    geometry::DesignPrint print;
+    print.number = number;
+    print.settings = settings;
+    print.parts = [number] {
+      if (number == 2) throw geometry::DesignError("plate 2: its parts cannot be made");
+      geometry::TriangleMesh box("box");
+      geometry::PrismBuilder::add_flat(box, {geometry::poly::rectangle(20, 20, 40, 30)}, 0, 2);
+      return std::vector<geometry::TriangleMesh>{box};
+    };
+    build.prints.push_back(std::move(print));
+  }
+  const fs::path dir = fresh_dir("failing") / "out";
+  for (unsigned threads : {1u, 3u}) {
+    DesignOutput out(dir);
+    try {
+      PlateLoop::write(design, build, out, {true, threads});
+      FAIL() << "a plate that cannot be made was written";
+    } catch (const geometry::DesignError& error) {
+      EXPECT_STREQ(error.what(), "plate 2: its parts cannot be made");
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir));
 }
 
 }  // namespace
