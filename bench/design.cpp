@@ -8,6 +8,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <thread>
 #include <vector>
 
 #include "geometry/design_file.hpp"
@@ -29,7 +30,8 @@ int run_bench(int argc, char** argv);
 int main(int argc, char** argv) {
   if (argc > 1 && (std::string(argv[1]) == "-h" || std::string(argv[1]) == "--help")) {
     std::cout
-        << "usage: bench/design [DESIGN.yaml [RUNS]]  (default: examples/boat-arch.yaml, 3 runs)\n";
+        << "usage: bench/design [DESIGN.yaml [RUNS [THREADS]]]  (default: examples/boat-arch.yaml, "
+           "3 runs, one thread per core)\n";
     return 0;
   }
   try {
@@ -45,6 +47,8 @@ int run_bench(int argc, char** argv) {
   const std::string path =
       argc > 1 ? argv[1] : std::string(ZIPFAB_SOURCE_DIR) + "/examples/boat-arch.yaml";
   const int runs = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+  output::PlateLoopOptions options;
+  options.threads = argc > 3 ? static_cast<unsigned>(std::max(0, std::atoi(argv[3]))) : 0;
   const profiles::ProfileLoader loader;
   const fs::path dir =
       fs::temp_directory_path() / fmt::format("zipfab-bench-design-{}", ::getpid()) / "out";
@@ -59,7 +63,7 @@ int run_bench(int argc, char** argv) {
     const geometry::DesignBuild build = design.build(loader);
     plates_s.push_back(seconds_since(start));
     output::DesignOutput out(dir);
-    const auto written = output::PlateLoop::write(design, build, out);
+    const auto written = output::PlateLoop::write(design, build, out, options);
     out.commit();
     outputs_s.push_back(seconds_since(start));
     bytes = 0;
@@ -72,8 +76,9 @@ int run_bench(int argc, char** argv) {
   std::sort(plates_s.begin(), plates_s.end());
   std::sort(outputs_s.begin(), outputs_s.end());
   std::cout << fmt::format(
-      "design bench: {} ({} plates, {:.1f} MB of G-code, {} artifacts), {} runs\n", path, plates,
-      bytes / 1e6, artifacts, runs);
+      "design bench: {} ({} plates, {:.1f} MB of G-code, {} artifacts), {} runs, {} thread(s)\n",
+      path, plates, bytes / 1e6, artifacts, runs,
+      options.threads ? options.threads : std::thread::hardware_concurrency());
   std::cout << fmt::format(
       "  YAML → plates (no slicing):      best {:.2f} s, median {:.2f} s   (goal < 2 s)\n",
       plates_s.front(), plates_s[plates_s.size() / 2]);

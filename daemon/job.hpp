@@ -97,7 +97,7 @@ struct Job {
   double submitted_at_unix_s = 0;
 
   JobStatus status = JobStatus::queued;
-  std::string message;  // why it paused, failed, was interrupted
+  std::string message;  // why it paused, failed, was interrupted; how it ended when done
   std::vector<PlateInfo> plates;
   std::vector<ArtifactInfo> artifacts;  // what to cut, bend or read before the first plate
   std::string artifacts_dir;            // where they are (absolute)
