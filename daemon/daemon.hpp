@@ -22,6 +22,7 @@
 #include "daemon/job.hpp"
 #include "daemon/job_journal.hpp"
 #include "daemon/job_preparer.hpp"
+#include "daemon/journal_salvage.hpp"
 #include "daemon/printer_session.hpp"
 #include "daemon/systemd_notifier.hpp"
 
@@ -59,6 +60,8 @@ class Daemon : public PrinterSessionListener {
   // Start-up.
   void recover_jobs();
   void recover_job(JobEntry& entry);
+  // A job whose journal was damaged: failed, naming the line and the kept file.
+  void fail_damaged(JobEntry& entry, const JournalDamage& damage);
   void load_bed_state();
   void set_bed_clear(const std::string& printer, bool clear);
 
@@ -108,10 +111,14 @@ class Daemon : public PrinterSessionListener {
   void begin_stop();
   void finish_stop();
   void tick();
+  // One tick's work; true when a stop may finish (no plate is printing, or the deadline passed).
+  bool tick_step(std::chrono::steady_clock::time_point now);
 
   // The worker thread: preparing jobs (slicing) off the event loop.
   void worker_loop();
   void post_work(std::function<void()> work);
+  // Posts `work` to the event loop; an exception it throws is logged with `what`.
+  void post_contained(std::string what, std::function<void()> work);
 
   DaemonConfig config_;
   boost::asio::io_context io_;

@@ -7,11 +7,14 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #include "daemon/job_state_machine.hpp"
 #include "daemon/utc_time.hpp"
+#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 
@@ -75,9 +78,27 @@ Json time_or_null(double unix_s) {
   return unix_s > 0 ? Json(format_utc_time(unix_s)) : Json(nullptr);
 }
 
+// A journal value as T. A whole number must be one within T's range: a damaged or hand-edited
+// value (1e300, -1 for a count) must not reach a conversion whose result is undefined.
+template <typename T>
+T value_as(const Json& item, const char* key) {
+  if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+    const bool fits = item.is_number_unsigned()  ? std::in_range<T>(item.get<std::uint64_t>())
+                      : item.is_number_integer() ? std::in_range<T>(item.get<std::int64_t>())
+                                                 : false;
+    if (!fits)
+      throw std::domain_error(
+          fmt::format("{}: {} is not a whole number from {} to {}", key,
+                      excerpt(item.dump(-1, ' ', false, Json::error_handler_t::replace)),
+                      std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+  }
+  return item.get<T>();
+}
+
 template <typename T>
 void take(const Json& event, const char* key, T& into) {
-  if (auto item = event.find(key); item != event.end() && !item->is_null()) into = item->get<T>();
+  if (auto item = event.find(key); item != event.end() && !item->is_null())
+    into = value_as<T>(*item, key);
 }
 
 void apply_event(Job& job, const Json& event) {
@@ -91,7 +112,7 @@ void apply_event(Job& job, const Json& event) {
       job.id != 0 || !field("job").is_number_integer() ? job.id : field("job").get<long long>();
   const auto fail = [&](const std::string& what) {
     return std::runtime_error(
-        fmt::format("job {}: journal event {} ({}): {}", job_id, seq, type, what));
+        fmt::format("job {}: journal event {} ({}): {}", job_id, seq, excerpt(type), what));
   };
   static const std::array<std::string_view, 22> known{"submitted",
                                                       "preparing",
@@ -123,7 +144,8 @@ void apply_event(Job& job, const Json& event) {
     const auto state_item = event.find("state");
     if (state_item == event.end() || !state_item->is_string()) throw fail("has no \"state\"");
     const auto next = job_status_from(state_item->get<std::string>());
-    if (!next) throw fail(fmt::format("unknown state '{}'", state_item->get<std::string>()));
+    if (!next)
+      throw fail(fmt::format("unknown state '{}'", excerpt(state_item->get<std::string>())));
     // The first event sets the state; any other may keep it (a layer while printing) or must be
     // a transition of the state machine.
     const bool first = type == "submitted";
@@ -146,7 +168,8 @@ void apply_event(Job& job, const Json& event) {
       take(event, "printer", job.printer);
       if (auto item = event.find("kind"); item != event.end()) {
         auto parsed = job_kind_from(item->get<std::string>());
-        if (!parsed) throw fail(fmt::format("unknown kind '{}'", item->get<std::string>()));
+        if (!parsed)
+          throw fail(fmt::format("unknown kind '{}'", excerpt(item->get<std::string>())));
         job.kind = *parsed;
       }
       take(event, "input", job.input);
@@ -193,7 +216,7 @@ void apply_event(Job& job, const Json& event) {
       const auto reason_text = event.at("reason").get<std::string>();
       const auto reason = pause_reason_from(reason_text);
       if (!reason || *reason == PauseReason::none)
-        throw fail(fmt::format("unknown pause reason '{}'", reason_text));
+        throw fail(fmt::format("unknown pause reason '{}'", excerpt(reason_text)));
       record.reason = *reason;
       take(event, "message", record.message);
       take(event, "layer", record.layer);
@@ -253,6 +276,8 @@ void apply_event(Job& job, const Json& event) {
     job.status = *next;
     job.last_seq = std::max(job.last_seq, seq);
   } catch (const Json::exception& error) {
+    throw fail(error.what());
+  } catch (const std::domain_error& error) {
     throw fail(error.what());
   }
 }
@@ -320,13 +345,13 @@ Json PlateInfo::to_json() const {
 
 PlateInfo PlateInfo::from_json(const Json& json) {
   PlateInfo plate;
-  plate.number = json.at("number").get<int>();
+  plate.number = value_as<int>(json.at("number"), "number");
   plate.gcode = json.at("gcode").get<std::string>();
   take(json, "manifest", plate.manifest);
   take(json, "layers", plate.layers);
   take(json, "commands", plate.commands);
   if (auto item = json.find("mesh_pause_after_layer"); item != json.end() && !item->is_null())
-    plate.mesh_pause_after_layer = item->get<int>();
+    plate.mesh_pause_after_layer = value_as<int>(*item, "mesh_pause_after_layer");
   take(json, "estimated_time_s", plate.estimated_time_s);
   take(json, "filament_g", plate.filament_g);
   return plate;
