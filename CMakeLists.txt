@@ -40,13 +40,16 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost REQUIRED)
 find_package(GTest REQUIRED)
+find_package(CGAL REQUIRED)                  # CGAL::CGAL, only in geometry/cgal/ (see there)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # Eigen3::Eigen; NO_MODULE: not CGAL's FindEigen3
 
-# Headers are included from the repository root: #include "geometry/mesh.hpp".
+# Headers are included from the repository root: #include "geometry/slicer.hpp".
 include_directories(${CMAKE_SOURCE_DIR})
 
 add_subdirectory(profiles)
 add_subdirectory(geometry)
 add_subdirectory(printer)
+add_subdirectory(output)
 add_subdirectory(daemon)
 add_subdirectory(tools)
 add_subdirectory(bench)

@@ -5,13 +5,16 @@ if(NOT ZIPFAB_DAEMON_SOURCES)
   return()
 endif()
 add_library(zipfab_daemon STATIC ${ZIPFAB_DAEMON_SOURCES})
-target_link_libraries(zipfab_daemon PUBLIC zipfab_printer zipfab_geometry zipfab_profiles
+target_link_libraries(zipfab_daemon PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
                                      nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
                                      Boost::boost PkgConfig::SYSTEMD)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main/zipfabd_main.cpp)
+  # zipfabd's command line as a library: its main calls it, and so does zipfabd-test-kinds.
+  add_library(zipfabd_program STATIC main/zipfabd_program.cpp)
+  target_link_libraries(zipfabd_program PUBLIC zipfab_daemon CLI11::CLI11)
   add_executable(zipfabd main/zipfabd_main.cpp)
-  target_link_libraries(zipfabd PRIVATE zipfab_daemon CLI11::CLI11)
+  target_link_libraries(zipfabd PRIVATE zipfabd_program)
   install(TARGETS zipfabd RUNTIME DESTINATION bin)
 endif()
 

@@ -1,8 +1,9 @@
 include(GoogleTest)
 
-# One test program per library; each folder's *.cpp files are its tests.
+# One test program per library; the *.cpp files of each folder (and its kind folders) are its
+# tests.
 function(zipfab_test_program name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   if(NOT sources)
     return()
   endif()
@@ -18,6 +19,7 @@ endfunction()
 zipfab_test_program(zipfab_profiles_tests profiles zipfab_profiles)
 zipfab_test_program(zipfab_geometry_tests geometry zipfab_geometry)
 zipfab_test_program(zipfab_printer_tests printer zipfab_printer)
+zipfab_test_program(zipfab_output_tests output zipfab_output)
 if(TARGET zipfab_printer_sim)
   zipfab_test_program(zipfab_link_tests link zipfab_printer_sim)
 endif()
@@ -30,6 +32,24 @@ if(TARGET zipfabd)
   zipfab_test_program(zipfab_daemon_e2e_tests daemon_e2e zipfab_daemon)
   if(TARGET zipfab_daemon_e2e_tests)
     add_dependencies(zipfab_daemon_e2e_tests zipfabd zipfab zipfab-sim)
+  endif()
+endif()
+
+# The tests' design kinds (tests/kinds/, each a folder and a line in test_kinds.cpp) and the CLI
+# and daemon with them registered, zipfab-test-kinds and zipfabd-test-kinds: a kind that only the
+# tests know goes through `zipfab design` and zipfabd like any other (tests/kinds_e2e/).
+if(TARGET zipfabd_program AND TARGET zipfab_cli)
+  file(GLOB_RECURSE ZIPFAB_TEST_KIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinds/*.cpp)
+  list(FILTER ZIPFAB_TEST_KIND_SOURCES EXCLUDE REGEX "/kinds/main/")
+  add_library(zipfab_test_kinds STATIC ${ZIPFAB_TEST_KIND_SOURCES})
+  target_link_libraries(zipfab_test_kinds PUBLIC zipfab_geometry)
+  add_executable(zipfab-test-kinds kinds/main/zipfab_test_kinds_main.cpp)
+  target_link_libraries(zipfab-test-kinds PRIVATE zipfab_test_kinds zipfab_cli)
+  add_executable(zipfabd-test-kinds kinds/main/zipfabd_test_kinds_main.cpp)
+  target_link_libraries(zipfabd-test-kinds PRIVATE zipfab_test_kinds zipfabd_program)
+  zipfab_test_program(zipfab_kinds_e2e_tests kinds_e2e zipfab_daemon)
+  if(TARGET zipfab_kinds_e2e_tests)
+    add_dependencies(zipfab_kinds_e2e_tests zipfab-test-kinds zipfabd-test-kinds zipfab zipfab-sim)
   endif()
 endif()
 

@@ -1,18 +1,17 @@
 // Fuzz target: a design file (YAML) parsed and validated, as `zipfab design`, `zipfab submit`
-// and zipfabd's preparer read it.
+// and zipfabd's preparer read it: the common header, then the kind's body.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
-#include "geometry/design.hpp"
+#include "geometry/design_file.hpp"
 #include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    auto design =
-        zipfab::geometry::Design::parse(std::string(zipfab::fuzz::as_text(data, size)), "d.yaml");
-    design.validate();
+    // Parsing validates the body too (DesignBody::validate).
+    zipfab::geometry::DesignFile::parse(std::string(zipfab::fuzz::as_text(data, size)), "d.yaml");
   } catch (const zipfab::InputError&) {
     // Refused, naming the file, line and key.
   }
