@@ -676,7 +676,8 @@ void Streamer::handle_ok(const PrinterReply& reply) {
   // With ADVANCED_OK every numbered line's ok names it: a bare ok is for the oldest unnumbered
   // line, and the firmware works in order, so it covers the numbered lines before that one.
   if (firmware_.advanced_ok && inflight_.front().n) {
-    auto it = std::find_if(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
+    auto it =
+        std::find_if(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
     if (it != inflight_.end()) {
       auto count = static_cast<std::size_t>(it - inflight_.begin()) + 1;
       for (std::size_t i = 0; i < count; ++i) ack_front();
