@@ -19,9 +19,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "printer/link.hpp"
 #include "printer/streamer.hpp"
@@ -77,6 +81,37 @@ struct FakePrinter {
     }
   }
 
+  // The head as a plain Marlin would report it: the resume checks with M114 that it is still
+  // at the park position, and refuses a blind resume when it is not.
+  double x = 0, y = 0, z = 0;
+  bool relative = false;
+
+  static std::optional<double> word(const std::string& command, char letter) {
+    for (std::size_t i = command.find(' '); i != std::string::npos; i = command.find(' ', i + 1)) {
+      if (i + 1 < command.size() && command[i + 1] == letter) {
+        char* end = nullptr;
+        const double value = std::strtod(command.c_str() + i + 2, &end);
+        if (end != command.c_str() + i + 2) return value;
+      }
+    }
+    return std::nullopt;
+  }
+
+  void track(const std::string& line) {
+    // "N12 G1 X5 Y3*71" → "G1 X5 Y3"
+    std::string command = line.substr(0, line.find('*'));
+    if (!command.empty() && command[0] == 'N') command.erase(0, command.find(' ') + 1);
+    const std::string code = command.substr(0, command.find(' '));
+    if (code == "G90") relative = false;
+    if (code == "G91") relative = true;
+    if (code == "G28") x = y = z = 0;
+    if (code != "G0" && code != "G1" && code != "G92") return;
+    const bool add = relative && code != "G92";
+    for (auto [letter, axis] : {std::pair{'X', &x}, std::pair{'Y', &y}, std::pair{'Z', &z}})
+      if (auto v = word(" " + command.substr(command.find(' ') + 1), letter))
+        *axis = add ? *axis + *v : *v;
+  }
+
   std::string sane_reply(const std::string& line) const {
     std::string ok = "ok";
     // "N12 G1 X5*71": the line number an ADVANCED_OK firmware names in its ok.
@@ -88,11 +123,11 @@ struct FakePrinter {
              (advanced_ok ? "Cap:ADVANCED_OK:1\n" : "") + ok;
     if (line.find("M105") != std::string::npos) return "ok T:210.00 /210.00 B:60.00 /60.00\n";
     if (line.find("M114") != std::string::npos)
-      return "X:0.00 Y:200.00 Z:20.90 E:0.00 Count X:0 Y:0 Z:0\n" + ok;
+      return fmt::format("X:{:.2f} Y:{:.2f} Z:{:.2f} E:0.00 Count X:0 Y:0 Z:0\n", x, y, z) + ok;
     return ok;
   }
 
-  void run() const {
+  void run() {
     // With ZIPFAB_FUZZ_LOG set, the conversation goes to stderr, to follow a finding.
     const bool transcript = std::getenv("ZIPFAB_FUZZ_LOG") != nullptr;
     bool fuzzing = fuzz_handshake;
@@ -111,6 +146,7 @@ struct FakePrinter {
         const std::string line = pending.substr(0, end);
         pending.erase(0, end + 1);
         if (transcript) std::fprintf(stderr, "host> %s\n", line.c_str());
+        track(line);
         const bool handshake =
             line.find("M110") != std::string::npos || line.find("M115") != std::string::npos;
         if (!handshake) fuzzing = true;
@@ -129,8 +165,15 @@ struct FakePrinter {
 class Resumer : public printer::StreamerObserver {
  public:
   printer::Streamer* streamer = nullptr;
-  void on_paused(const printer::PauseEvent&) override {
-    if (streamer) streamer->resume();
+  void on_paused(const printer::PauseEvent& event) override {
+    if (!streamer) return;
+    // A pause that needs attention refuses a plain resume (the printer said its heaters or
+    // motors went off, or the head moved): the operator would cancel or recover.
+    if (event.attention) {
+      streamer->cancel();
+    } else {
+      streamer->resume();
+    }
   }
 };
 
@@ -161,7 +204,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   timeval tick{0, 20000};
   ::setsockopt(ends[1], SOL_SOCKET, SO_RCVTIMEO, &tick, sizeof tick);
   std::atomic<bool> stop{false};
-  const FakePrinter fake{ends[1], std::move(replies), (data[0] & 4) != 0, (data[0] & 8) != 0, stop};
+  FakePrinter fake{ends[1], std::move(replies), (data[0] & 4) != 0, (data[0] & 8) != 0, stop};
   std::thread printer([&fake] { fake.run(); });
 
   auto options = printer::StreamerOptions::from_settings(settings());
