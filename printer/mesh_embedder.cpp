@@ -70,16 +70,16 @@ struct Span {
 };
 
 std::optional<Span> number_span(const std::string& line, char letter) {
-  std::size_t end = std::min(line.find(';'), line.find('*'));
-  if (end == std::string::npos) end = line.size();
+  // Bounded as GcodeReader reads the line: the comment, then the last '*' before it.
+  std::size_t end = std::min(line.find(';'), line.size());
+  if (const auto star = line.rfind('*', end); star != std::string::npos && star < end) end = star;
   std::size_t i = 0;
   auto skip_spaces = [&] {
     while (i < end && is_space(line[i])) ++i;
   };
   skip_spaces();
-  if (i + 1 < end && upper(line[i]) == 'N' && is_digit(line[i + 1])) {  // "N12 "
-    ++i;
-    while (i < end && is_digit(line[i])) ++i;
+  if (i + 1 < end && upper(line[i]) == 'N' && (is_digit(line[i + 1]) || line[i + 1] == '-')) {
+    while (i < end && !is_space(line[i])) ++i;  // "N12 "
     skip_spaces();
   }
   if (i < end) ++i;  // the command word: "G1", "G01"
@@ -98,10 +98,11 @@ std::optional<Span> number_span(const std::string& line, char letter) {
 
 // "N12 G1 X5*71": the checksum is the XOR of every byte before '*'.
 void fix_checksum(std::string& line) {
-  const auto star = line.find('*');
+  const auto semicolon = line.find(';');
+  const auto star = line.rfind('*', semicolon);
   const auto first = line.find_first_not_of(" \t");
   if (star == std::string::npos || first == std::string::npos || upper(line[first]) != 'N') return;
-  if (const auto semicolon = line.find(';'); semicolon < star) return;
+  if (semicolon < star) return;
   unsigned checksum = 0;
   for (std::size_t i = 0; i < star; ++i) checksum ^= static_cast<unsigned char>(line[i]);
   std::size_t end = star + 1;
@@ -111,7 +112,9 @@ void fix_checksum(std::string& line) {
 
 void replace_number(std::string& line, char letter, const std::string& text) {
   const auto span = number_span(line, letter);
-  if (!span) throw std::logic_error("mesh embedder: no " + std::string(1, letter) + " word");
+  if (!span)
+    throw std::logic_error("mesh embedder: no " + std::string(1, letter) + " word in \"" + line +
+                           "\"");
   line.replace(span->begin, span->end - span->begin, text);
   fix_checksum(line);
 }

@@ -254,6 +254,19 @@ TEST(EmbedEmbedder, BareEFlagInTheBondingLayerGetsItsNumber) {
   EXPECT_NE(std::find(lines.begin(), lines.end(), "G1 F2100 E1.2"), lines.end()) << joined(lines);
 }
 
+// Found by fuzz_mesh_embedder: a '*' in a line without N ("G1*F2100 E3*G0"). The reader reads
+// up to the last '*', the rewrite stopped at the first and found no E: a logic_error. Both now
+// bound the line the same way.
+TEST(EmbedEmbedder, AStarInTheMiddleOfAMoveBoundsItAsTheReaderDoes) {
+  std::string text = cura_absolute;
+  const std::string retraction = "G1 F2100 E3\n";
+  text.replace(text.find(retraction), retraction.size(), "G1*F2100 E3*G0 F9000\n");
+  const auto result = embed(text, options_after(0, true));
+  const auto& lines = result.lines;
+  EXPECT_NE(std::find(lines.begin(), lines.end(), "G1*F2100 E4.2*G0 F9000"), lines.end())
+      << joined(lines);
+}
+
 // Found by fuzz_mesh_embedder: an E of 2e10 mm ("X1E22222222021") reached the fixed-step
 // conversion, which threw std::invalid_argument (exit 1, no line named). Numbers no print can
 // mean are refused naming the line.
