@@ -8,21 +8,16 @@
 #include <sstream>
 
 #include "daemon/job.hpp"
+#include "tests/daemon/file_bytes.hpp"
 #include "tests/daemon/temp_dir.hpp"
 
 using namespace zipfab::daemon;
+using zipfab::daemon::test::read_file;
 using zipfab::daemon::test::TempDir;
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void append_raw(const fs::path& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::app);

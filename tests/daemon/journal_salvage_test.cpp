@@ -7,25 +7,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/daemon/file_bytes.hpp"
 #include "tests/daemon/temp_dir.hpp"
 
 using namespace zipfab::daemon;
+using zipfab::daemon::test::read_file;
 using zipfab::daemon::test::TempDir;
+using zipfab::daemon::test::write_file;
 using Json = nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void write_file(const fs::path& path, const std::string& bytes) {
-  std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
-}
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
