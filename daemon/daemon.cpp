@@ -883,12 +883,11 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
                      fmt::format("path: '{}' is not absolute (the daemon has its own working "
                                  "directory)",
                                  excerpt(path)));
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe || std::filesystem::is_directory(path))
-      throw RpcError(rpc_code::invalid_params,
-                     fmt::format("path: cannot read {}: {}", excerpt(path),
-                                 std::filesystem::is_directory(path) ? "is a directory"
-                                                                     : std::strerror(errno)));
+    try {
+      ::close(JobJournal::open_input(path).first);
+    } catch (const std::exception& error) {
+      throw RpcError(rpc_code::invalid_params, fmt::format("path: {}", excerpt(error.what(), 240)));
+    }
     if (file_name.empty()) file_name = std::filesystem::path(path).filename().string();
   }
   if (file_name.find('/') != std::string::npos || file_name.find('\0') != std::string::npos ||

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
+#include <type_traits>
 
 #include "daemon/utc_time.hpp"
 #include "profiles/excerpt.hpp"
@@ -67,7 +68,8 @@ void write_all(int fd, std::string_view data, const fs::path& path) {
   }
 }
 
-// Hands `fd`'s bytes to `sink` chunk by chunk, to the end of the file.
+// Hands `fd`'s bytes to `sink` chunk by chunk, to the end of the file or until a sink that
+// returns bool returns false.
 template <typename Sink>
 void read_chunks(int fd, const fs::path& path, Sink&& sink) {
   char buffer[65536];
@@ -76,7 +78,12 @@ void read_chunks(int fd, const fs::path& path, Sink&& sink) {
     if (count < 0 && errno == EINTR) continue;
     if (count < 0) fail_errno(path, "cannot read");
     if (count == 0) break;
-    sink(std::string_view(buffer, static_cast<std::size_t>(count)));
+    const std::string_view chunk(buffer, static_cast<std::size_t>(count));
+    if constexpr (std::is_same_v<decltype(sink(chunk)), bool>) {
+      if (!sink(chunk)) break;
+    } else {
+      sink(chunk);
+    }
   }
 }
 
@@ -236,13 +243,39 @@ std::pair<fs::path, int> make_job_dir(
 
 }  // namespace
 
+std::pair<int, std::uint64_t> JobJournal::open_input(const fs::path& input) {
+  // O_NONBLOCK: opening a FIFO for reading would otherwise wait for a writer.
+  Fd source{open_or_throw(input, O_RDONLY | O_NONBLOCK | O_NOCTTY, "cannot open")};
+  struct stat status {};
+  if (::fstat(source.fd, &status) != 0) fail_errno(input, "cannot stat");
+  if (S_ISDIR(status.st_mode))
+    throw std::runtime_error(fmt::format("{}: is a directory", input.string()));
+  if (!S_ISREG(status.st_mode))
+    throw std::runtime_error(fmt::format(
+        "{}: not a regular file (a device, FIFO or socket is not a job's input)", input.string()));
+  const auto size = static_cast<std::uint64_t>(status.st_size);
+  if (size > kMaxInputBytes)
+    throw std::runtime_error(fmt::format("{}: {} bytes is more than a job takes ({} bytes)",
+                                         input.string(), size, kMaxInputBytes));
+  return {source.release(), size};
+}
+
 JobJournal JobJournal::create(const fs::path& jobs_dir, long long id, const std::string& file_name,
                               const fs::path& input) {
   // Open the source first: a missing input must not leave a job directory behind.
-  Fd source{open_or_throw(input, O_RDONLY, "cannot open")};
-  auto [dir, fd] = make_job_dir(jobs_dir, id, file_name, [&](int to, const fs::path& path) {
-    read_chunks(source.fd, input, [&](std::string_view chunk) { write_all(to, chunk, path); });
-  });
+  auto [source_fd, size] = open_input(input);
+  Fd source{source_fd};
+  auto [dir, fd] =
+      make_job_dir(jobs_dir, id, file_name, [&, size = size](int to, const fs::path& path) {
+        // The size it had when opened: a file that grows (a log, /proc) does not copy for ever.
+        std::uint64_t left = size;
+        read_chunks(source.fd, input, [&](std::string_view chunk) {
+          if (chunk.size() > left) chunk = chunk.substr(0, static_cast<std::size_t>(left));
+          write_all(to, chunk, path);
+          left -= chunk.size();
+          return left > 0;
+        });
+      });
   JobJournal journal(dir, id);
   journal.events_fd_ = fd;
   return journal;

@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace zipfab::daemon {
@@ -38,8 +39,17 @@ class JournalDamaged : public std::runtime_error {
 
 class JobJournal {
  public:
+  // The largest input a job takes (a six-hour print's G-code is about 100 MB).
+  static constexpr std::uint64_t kMaxInputBytes = std::uint64_t{2} << 30;
+
+  // Opens `input` for reading without blocking and returns the descriptor and its size. Only a
+  // regular file up to kMaxInputBytes: a FIFO, a device (/dev/zero, /dev/stdin) or a socket
+  // would block the daemon or fill its disk. Throws std::runtime_error naming the path.
+  static std::pair<int, std::uint64_t> open_input(const std::filesystem::path& input);
+
   // Creates <jobs_dir>/<id as %06d>/ and input/, copies `input` (or writes `content`) to
-  // input/<file_name>, fsyncs the files and directories. Throws std::runtime_error naming the path.
+  // input/<file_name> (as open_input checks it, the bytes it had when opened), fsyncs the files and
+  // directories. Throws std::runtime_error naming the path.
   static JobJournal create(const std::filesystem::path& jobs_dir, long long id,
                            const std::string& file_name, const std::filesystem::path& input);
   static JobJournal create_from_content(const std::filesystem::path& jobs_dir, long long id,

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -85,6 +86,33 @@ TEST(JobJournal, FailedCreateLeavesNothing) {
   }
   EXPECT_THROW(JobJournal::create_from_content(jobs, 3, "", "G28\n"), std::runtime_error);
   EXPECT_THROW(JobJournal::create_from_content(jobs, 0, "a.gcode", "G28\n"), std::runtime_error);
+  EXPECT_TRUE(fs::is_empty(jobs));
+}
+
+// A FIFO would block the open until a writer comes, a device would copy for ever: neither is a
+// job's input, and neither leaves a job directory behind.
+TEST(JobJournal, OnlyARegularFileIsAnInput) {
+  TempDir temp;
+  const fs::path jobs = temp.path() / "jobs";
+  fs::create_directories(jobs);
+  const fs::path fifo = temp.path() / "part.gcode";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& input : {fifo, fs::path("/dev/zero"), fs::path("/dev/null")}) {
+    try {
+      JobJournal::create(jobs, 4, "part.gcode", input);
+      FAIL() << input << ": no exception";
+    } catch (const std::runtime_error& error) {
+      EXPECT_EQ(
+          std::string(error.what()),
+          input.string() + ": not a regular file (a device, FIFO or socket is not a job's input)");
+    }
+  }
+  try {
+    JobJournal::create(jobs, 4, "part.gcode", temp.path());
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& error) {
+    EXPECT_EQ(std::string(error.what()), temp.path().string() + ": is a directory");
+  }
   EXPECT_TRUE(fs::is_empty(jobs));
 }
 

@@ -68,6 +68,10 @@ std::vector<Hostile> hostile_lines() {
       {params("printer.status", R"({"printer":123})"), -32602},
       {params("job.submit", R"({"printer":"nope","path":"/etc/hostname"})"), -32000},
       {params("job.submit", R"({"printer":"sim1","path":"/etc/passwd\u0000.gcode"})"), -32602},
+      // Devices would block the event loop or fill the disk (an endless copy; fuzz_control_socket).
+      {params("job.submit", R"({"printer":"sim1","path":"/dev/zero","kind":"gcode"})"), -32602},
+      {params("job.submit", R"({"printer":"sim1","path":"/dev/stdin","kind":"gcode"})"), -32602},
+      {params("job.submit", R"({"printer":"sim1","path":"/dev/null","kind":"gcode"})"), -32602},
       {params("job.submit", R"({"printer":"sim1","content_base64":"!!!","file_name":"a.gcode"})"),
        -32602},
       {params("job.submit", R"({"printer":"sim1","content_base64":"QQ==","file_name":")" +
