@@ -34,6 +34,10 @@ endif()
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CLIPPER REQUIRED IMPORTED_TARGET polyclipping)
 pkg_check_modules(SERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+# 3MF parts (geometry/three_mf_reader): lib3mf reads them, libzip mends a package lib3mf refuses
+# (a relationship to a part that is not there). lib3MF.pc names -lzip, which libzip-dev provides.
+pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)
 find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)

@@ -20,6 +20,8 @@
 
 #include "bench/bench_process.hpp"
 #include "geometry/mesh_check.hpp"
+#include "geometry/mesh_reader.hpp"
+#include "geometry/mesh_repair.hpp"
 #include "geometry/stl_writer.hpp"
 #include "geometry/triangle_mesh.hpp"
 
@@ -46,12 +48,13 @@ struct Options {
   std::optional<fs::path> json;
   std::vector<std::string> parts;  // empty: all
   std::vector<std::string> tools;  // empty: all
+  std::vector<fs::path> files;     // --files: real meshes, sliced instead of the generated parts
 };
 
 const char* usage_text =
     "usage: slice [--work DIR] [--runs N] [--anchors DIR] [--json FILE] [--zipfab PATH]\n"
-    "             [--prusa PATH] [--cura PATH] [--timeout S] [--parts box,arc,plate]\n"
-    "             [--tools zipfab,prusaslicer,curaengine]\n"
+    "             [--prusa PATH] [--cura PATH] [--timeout S] [--parts box,arc,plate,noisy]\n"
+    "             [--tools zipfab,prusaslicer,curaengine] [--files A.stl,B.3mf,...]\n"
     "Slices a 20x10x3 mm box, 12 blocks on an arc and a 200k-triangle wavy plate with zipfab,\n"
     "PrusaSlicer and CuraEngine at the matched anchor settings; prints medians of N runs of wall\n"
     "time and peak RSS, the ratios zipfab/PrusaSlicer and zipfab/CuraEngine, the filament each\n"
@@ -100,6 +103,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
         options.parts = split_commas(value);
       else if (arg == "--tools")
         options.tools = split_commas(value);
+      else if (arg == "--files")
+        for (const auto& file : split_commas(value)) options.files.emplace_back(file);
       else {
         std::cerr << "slice: unknown option " << arg << "\n" << usage_text;
         return std::nullopt;
@@ -206,6 +211,33 @@ TriangleMesh make_plate() {
     add_quad(mesh, bottom(i0, j0), bottom(i1, j1), top(i1, j1), top(i0, j0));  // facing out
   }
   return mesh;
+}
+
+// The plate as an exporter with float noise writes it: every facet's corners its own, each moved
+// by up to 2e-5 mm (a fixed sequence), so that nothing is shared until the repair welds it.
+TriangleMesh make_noisy_plate() {
+  const TriangleMesh plate = make_plate();
+  TriangleMesh soup("noisy plate");
+  soup.reserve(3 * plate.triangle_count(), plate.triangle_count());
+  std::uint64_t state = 0x9E3779B97F4A7C15ull;
+  auto noise = [&state] {
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return 2e-5 * (static_cast<double>(state % 2001) / 1000.0 - 1);
+  };
+  for (const auto& t : plate.triangles()) {
+    std::uint32_t first = 0;
+    for (int k = 0; k < 3; ++k) {
+      Vec3 v = plate.vertices()[t[k]];
+      v.x += noise();
+      v.y += noise();
+      const auto index = soup.add_vertex(v);
+      if (k == 0) first = index;
+    }
+    soup.add_triangle(first, first + 1, first + 2);
+  }
+  return soup;
 }
 
 struct Part {
@@ -348,6 +380,7 @@ struct Filament {
   std::optional<double> reported_mm;  // what the tool itself says
   std::string source;                 // where reported_mm came from
   std::optional<double> gcode_net_mm;
+  std::optional<double> repair_s;  // zipfab: its manifest's mesh_repair.seconds
 };
 
 Filament read_filament(const Tool& tool, const Invocation& call, const fs::path& stderr_path) {
@@ -360,6 +393,8 @@ Filament read_filament(const Tool& tool, const Invocation& call, const fs::path&
         filament.reported_mm = manifest.at("filament_mm").get<double>();
         filament.source = "manifest filament_mm";
       }
+      if (manifest.contains("mesh_repair"))
+        filament.repair_s = manifest.at("mesh_repair").value("seconds", 0.0);
     } else if (tool.key == "prusaslicer") {
       const std::string text = read_text(call.gcode);
       const std::string key = "; filament used [mm] =";
@@ -466,18 +501,36 @@ int main(int argc, char** argv) {
 
   // 1. The parts.
   std::vector<Part> parts;
-  if (wanted(options.parts, "box")) parts.push_back({"box", "box 20×10×3", make_box(), {}});
-  if (wanted(options.parts, "arc")) parts.push_back({"arc", "12 blocks on arc", make_arc(), {}});
-  if (wanted(options.parts, "plate"))
+  const bool generated = options.files.empty();
+  if (generated && wanted(options.parts, "box"))
+    parts.push_back({"box", "box 20×10×3", make_box(), {}});
+  if (generated && wanted(options.parts, "arc"))
+    parts.push_back({"arc", "12 blocks on arc", make_arc(), {}});
+  if (generated && wanted(options.parts, "plate"))
     parts.push_back({"plate", "wavy plate 150²", make_plate(), {}});
+  if (generated && wanted(options.parts, "noisy"))
+    parts.push_back({"noisy", "same, noisy soup", make_noisy_plate(), {}});
+  // Real meshes (the PrusaSlicer package's shapes): read as zipfab reads them, sliced as they are.
+  for (const auto& file : options.files) {
+    try {
+      parts.push_back({file.stem().string(), file.stem().string().substr(0, 18),
+                       zipfab::geometry::MeshReader::read(file.string()), file});
+    } catch (const std::exception& e) {
+      std::cerr << "slice: " << e.what() << "\n";
+      return 2;
+    }
+  }
   if (parts.empty()) {
-    std::cerr << "slice: --parts names none of box, arc, plate\n";
+    std::cerr << "slice: --parts names none of box, arc, plate, noisy\n";
     return 2;
   }
   for (auto& part : parts) {
+    if (!part.stl.empty()) continue;  // a file of --files
     part.stl = options.work / (part.name + ".stl");
     try {
-      zipfab::geometry::MeshCheck::check(part.mesh, zipfab::geometry::BuildVolume{});
+      // The noisy plate is printable once repaired, as zipfab slice repairs it.
+      zipfab::geometry::MeshCheck::check(zipfab::geometry::MeshRepair::repair(part.mesh, {}).mesh,
+                                         zipfab::geometry::BuildVolume{});
       zipfab::geometry::StlWriter::write_binary(part.mesh, part.stl.string());
     } catch (const std::exception& e) {
       std::cerr << "slice: generated part " << part.name << " is not printable: " << e.what()
@@ -632,6 +685,16 @@ int main(int argc, char** argv) {
       spread = fmt::format("{:.1f} %", 100.0 * (*hi - *lo) / *lo);
     }
     std::cout << row << fmt::format(" | {:>9}\n", spread);
+  }
+
+  // The repair is inside zipfab's run above; on its own (a sound mesh costs one topology pass,
+  // the noisy soup the weld and the rest):
+  std::cout << "\nzipfab's mesh repair, inside its slice (the manifest's mesh_repair.seconds):\n\n";
+  for (const auto& part : parts) {
+    const auto& z = get(part.name, "zipfab");
+    if (!z.ok() || !z.filament.repair_s) continue;
+    std::cout << fmt::format("{:<18} | {:>8.3f} s | {:>5.1f} % of zipfab's wall time\n", part.label,
+                             *z.filament.repair_s, 100 * *z.filament.repair_s / z.wall_s);
   }
 
   bool any_failure = false;

@@ -389,10 +389,13 @@ void Daemon::on_prepared(long long id, PreparedJob prepared) {
   for (const auto& plate : prepared.plates) plates.push_back(plate.to_json());
   nlohmann::json artifacts = nlohmann::json::array();
   for (const auto& artifact : prepared.artifacts) artifacts.push_back(artifact.to_json());
-  record(it->second, "prepared", JobStatus::ready,
-         {{"plates", plates},
-          {"artifacts", artifacts},
-          {"artifacts_dir", std::filesystem::absolute(prepared.artifacts_dir).string()}});
+  nlohmann::json fields = {
+      {"plates", plates},
+      {"artifacts", artifacts},
+      {"artifacts_dir", std::filesystem::absolute(prepared.artifacts_dir).string()}};
+  // What the repair of a mesh job fixed, in the journal (and so in `zipfab log`).
+  if (prepared.mesh_repair.is_object()) fields["mesh_repair"] = prepared.mesh_repair;
+  record(it->second, "prepared", JobStatus::ready, fields);
   if (prepared.plates.empty()) {
     finish_without_prints(it->second);
     return;
@@ -906,7 +909,7 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
     if (!kind)
       throw RpcError(rpc_code::invalid_params,
                      fmt::format("kind: cannot tell the kind of '{}' from its extension (.yaml, "
-                                 ".stl, .gcode): give kind",
+                                 ".stl, .obj, .off, .ply, .3mf, .gcode): give kind",
                                  excerpt(file_name)));
   }
 

@@ -315,7 +315,10 @@ std::optional<JobKind> job_kind_for_file(std::string_view file_name) {
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (extension == ".yaml" || extension == ".yml") return JobKind::design;
-  if (extension == ".stl") return JobKind::stl;
+  // A part's mesh in any format geometry::MeshReader reads: the kind keeps its first name.
+  if (extension == ".stl" || extension == ".obj" || extension == ".off" || extension == ".ply" ||
+      extension == ".3mf")
+    return JobKind::stl;
   if (extension == ".gcode" || extension == ".gco" || extension == ".g") return JobKind::gcode;
   return std::nullopt;
 }

@@ -6,8 +6,8 @@
 #include <fstream>
 
 #include "geometry/design_file.hpp"
+#include "geometry/mesh_repair.hpp"
 #include "geometry/slicer.hpp"
-#include "geometry/stl_reader.hpp"
 #include "output/plate_loop.hpp"
 #include "printer/gcode_source.hpp"
 #include "printer/line_protocol.hpp"
@@ -77,15 +77,21 @@ PreparedJob prepare_design(const std::filesystem::path& input, const nlohmann::j
   return prepared;
 }
 
-std::vector<PlateInfo> prepare_stl(const std::filesystem::path& input,
-                                   const nlohmann::json& options, const PrinterConfig& printer,
-                                   output::DesignOutput& out) {
+// A part's mesh in any format MeshReader reads, repaired as `zipfab slice` repairs it; what the
+// repair did goes into the plate's manifest and the job's journal.
+PreparedJob prepare_mesh(const std::filesystem::path& input, const nlohmann::json& options,
+                         const PrinterConfig& printer, output::DesignOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
-  const auto mesh = geometry::StlReader::read(input.string());
-  const auto stack = geometry::Slicer::slice(mesh, settings, settings.get_bool("mesh_embed"));
+  const auto part =
+      geometry::MeshRepair::load(input.string(), geometry::RepairOptions::from(settings));
+  const auto stack = geometry::Slicer::slice(part.mesh, settings, settings.get_bool("mesh_embed"));
+  PreparedJob prepared;
+  prepared.mesh_repair = part.report.to_json();
   const auto written = output::PlateLoop::write_gcode(stack, settings, plate_stem(1),
-                                                      printer::Sha256::file_hex(input), out);
-  return {plate_info(out, 1, written, settings)};
+                                                      printer::Sha256::file_hex(input), out,
+                                                      {{"mesh_repair", prepared.mesh_repair}});
+  prepared.plates = {plate_info(out, 1, written, settings)};
+  return prepared;
 }
 
 std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
@@ -142,7 +148,7 @@ PreparedJob JobPreparer::prepare(JobKind kind, const std::filesystem::path& inpu
       prepared = prepare_design(input, options, printer, out);
       break;
     case JobKind::stl:
-      prepared.plates = prepare_stl(input, options, printer, out);
+      prepared = prepare_mesh(input, options, printer, out);
       break;
     case JobKind::gcode:
       prepared.plates = prepare_gcode(input, options, printer, out);

@@ -18,6 +18,7 @@ struct PreparedJob {
   std::vector<PlateInfo> plates;        // may be empty: a design with nothing to print
   std::vector<ArtifactInfo> artifacts;  // files relative to the job directory
   std::filesystem::path artifacts_dir;  // <job_dir>/plates
+  nlohmann::json mesh_repair;           // a mesh job's geometry::RepairReport; null otherwise
 };
 
 class JobPreparer {

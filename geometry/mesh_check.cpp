@@ -18,7 +18,7 @@ namespace {
 
 // Zero area, up to float precision: |cross| tiny against the longest edge squared. STL
 // coordinates are floats, so anything below ~1e-7 relative is round-off of a zero.
-bool degenerate(const Vec3& a, const Vec3& b, const Vec3& c) {
+bool zero_area(const Vec3& a, const Vec3& b, const Vec3& c) {
   const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
   const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
   const double wx = c.x - b.x, wy = c.y - b.y, wz = c.z - b.z;
@@ -35,15 +35,18 @@ std::string name_of(const TriangleMesh& mesh) {
 
 }  // namespace
 
+bool MeshCheck::degenerate(const TriangleMesh& mesh, std::size_t triangle) {
+  const auto& tri = mesh.triangles()[triangle];
+  const auto& v = mesh.vertices();
+  return tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
+         zero_area(v[tri[0]], v[tri[1]], v[tri[2]]);
+}
+
 MeshReport MeshCheck::inspect(const TriangleMesh& mesh, const MeshTopology& topology) {
   MeshReport report;
   report.triangles = mesh.triangle_count();
-  const auto& v = mesh.vertices();
-  const auto& triangles = mesh.triangles();
-  for (std::size_t t = 0; t < triangles.size(); ++t) {
-    const auto& tri = triangles[t];
-    if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2] ||
-        degenerate(v[tri[0]], v[tri[1]], v[tri[2]])) {
+  for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+    if (degenerate(mesh, t)) {
       if (report.degenerate_triangles++ == 0)
         report.first_degenerate = static_cast<std::int64_t>(t);
     }

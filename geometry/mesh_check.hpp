@@ -53,6 +53,10 @@ class MeshCheck {
   static void check(const TriangleMesh& mesh, const MeshTopology& topology,
                     const BuildVolume& volume);
   static void check(const TriangleMesh& mesh, const BuildVolume& volume);
+
+  // Triangle t repeats a vertex or has zero area up to float round-off (what check refuses and
+  // the repair removes: one predicate for both).
+  static bool degenerate(const TriangleMesh& mesh, std::size_t triangle);
 };
 
 }  // namespace zipfab::geometry

@@ -49,7 +49,8 @@ PlateFiles files_of(const std::string& stem, DesignOutput& out, bool gcode) {
 }
 
 WrittenPlate write_gcode_to(const geometry::LayerStack& stack, const profiles::Settings& settings,
-                            const PlateFiles& files, const std::string& input_sha256) {
+                            const PlateFiles& files, const std::string& input_sha256,
+                            const Json& manifest_extra = Json::object()) {
   WrittenPlate plate;
   plate.gcode = files.gcode.filename().string();
   std::ofstream file(files.gcode, std::ios::binary);
@@ -57,8 +58,8 @@ WrittenPlate write_gcode_to(const geometry::LayerStack& stack, const profiles::S
   file.close();
   if (!file) throw std::runtime_error(fmt::format("{}: cannot write", plate.gcode));
   plate.manifest = files.manifest.filename().string();
-  const auto manifest =
-      printer::PrintManifest::make(stack, settings, summary, input_sha256, plate.gcode);
+  auto manifest = printer::PrintManifest::make(stack, settings, summary, input_sha256, plate.gcode);
+  for (const auto& [key, value] : manifest_extra.items()) manifest[key] = value;
   std::ofstream text(files.manifest, std::ios::binary);
   text << manifest.dump(2) << "\n";
   text.close();
@@ -180,8 +181,9 @@ std::vector<std::string> files_of_earlier_run(const DesignOutput& out) {
 
 WrittenPlate PlateLoop::write_gcode(const geometry::LayerStack& stack,
                                     const profiles::Settings& settings, const std::string& stem,
-                                    const std::string& input_sha256, DesignOutput& out) {
-  return write_gcode_to(stack, settings, files_of(stem, out, true), input_sha256);
+                                    const std::string& input_sha256, DesignOutput& out,
+                                    const Json& manifest_extra) {
+  return write_gcode_to(stack, settings, files_of(stem, out, true), input_sha256, manifest_extra);
 }
 
 WrittenDesign PlateLoop::write(const geometry::DesignFile& design,

@@ -54,10 +54,12 @@ class PlateLoop {
 
   // One plate's G-code (<stem>.gcode) and manifest from its layers (the number and STL are the
   // caller's to fill): the loop's last step, also zipfabd's for an STL job. `input_sha256` is
-  // the hash of what was sliced.
+  // the hash of what was sliced; `manifest_extra`'s keys are added to the manifest (an STL job's
+  // mesh_repair).
   static WrittenPlate write_gcode(const geometry::LayerStack& stack,
                                   const profiles::Settings& settings, const std::string& stem,
-                                  const std::string& input_sha256, DesignOutput& out);
+                                  const std::string& input_sha256, DesignOutput& out,
+                                  const nlohmann::json& manifest_extra = nlohmann::json::object());
 
   static constexpr const char* manifest_file = "design.manifest.json";
 };

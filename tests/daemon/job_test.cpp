@@ -92,7 +92,12 @@ TEST(JobKindForFile, ByExtensionIgnoringCase) {
   EXPECT_EQ(job_kind_for_file("part.gco"), JobKind::gcode);
   EXPECT_EQ(job_kind_for_file("part.g"), JobKind::gcode);
   EXPECT_EQ(job_kind_for_file("part.bgcode"), std::nullopt);
-  EXPECT_EQ(job_kind_for_file("part.3mf"), std::nullopt);
+  // Every mesh format geometry::MeshReader reads is a mesh job (kind `stl`).
+  EXPECT_EQ(job_kind_for_file("part.3mf"), JobKind::stl);
+  EXPECT_EQ(job_kind_for_file("scan.PLY"), JobKind::stl);
+  EXPECT_EQ(job_kind_for_file("part.obj"), JobKind::stl);
+  EXPECT_EQ(job_kind_for_file("part.off"), JobKind::stl);
+  EXPECT_EQ(job_kind_for_file("part.step"), std::nullopt);
   EXPECT_EQ(job_kind_for_file("stl"), std::nullopt);
   EXPECT_EQ(job_kind_for_file("gcode/part"), std::nullopt);
   EXPECT_EQ(job_kind_for_file(""), std::nullopt);

@@ -35,7 +35,10 @@ const std::vector<std::string> new_settings = {"sheet_width",
                                                "pause_disarm_gcode",
                                                "pause_restore_gcode",
                                                "pause_keepalive_gcode",
-                                               "pause_rehome_gcode"};
+                                               "pause_rehome_gcode",
+                                               "repair_part",
+                                               "repair_weld_tolerance",
+                                               "repair_max_hole_perimeter"};
 
 std::string canonical_manifest_hash(const fs::path& file) {
   json manifest = json::parse(read_text(file));

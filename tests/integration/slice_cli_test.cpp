@@ -281,7 +281,10 @@ TEST(SliceCli, BadInputIsRejectedWithoutOutput) {
   auto flipped = box_triangles(20, 10, 3);
   for (auto& triangle : flipped) std::swap(triangle[1], triangle[2]);
   write_ascii_stl(dir / "inside-out.stl", flipped);
-  expect_rejected("inside-out", (dir / "inside-out.stl").string(), profiles, "inside-out");
+  // The repair turns an inside-out part out (tests/integration/mesh_repair_cli_test.cpp);
+  // --strict refuses it as before.
+  expect_rejected("inside-out", (dir / "inside-out.stl").string(), profiles + " --strict",
+                  "inside-out");
 
   auto doubled = box_triangles(20, 10, 3);
   doubled.push_back(doubled[0]);
@@ -292,7 +295,8 @@ TEST(SliceCli, BadInputIsRejectedWithoutOutput) {
   auto degenerate = box_triangles(20, 10, 3);
   degenerate.push_back({{{1, 1, 0}, {2, 2, 0}, {3, 3, 0}}});
   write_ascii_stl(dir / "degenerate.stl", degenerate);
-  expect_rejected("degenerate", (dir / "degenerate.stl").string(), profiles, "degenerate");
+  expect_rejected("degenerate", (dir / "degenerate.stl").string(), profiles + " --strict",
+                  "degenerate");
 
   write_ascii_stl(dir / "empty.stl", {});
   expect_rejected("empty", (dir / "empty.stl").string(), profiles, "empty");

@@ -1,12 +1,13 @@
-// `zipfab slice PART.stl`: STL to G-code and manifest, with the mesh pause when --mesh is given.
+// `zipfab slice PART.stl`: a part's mesh (STL, OBJ, OFF, PLY, 3MF), repaired, to G-code and
+// manifest, with the mesh pause when --mesh is given.
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 
+#include "geometry/mesh_repair.hpp"
 #include "geometry/slicer.hpp"
-#include "geometry/stl_reader.hpp"
 #include "printer/atomic_file_set.hpp"
 #include "printer/gcode_writer.hpp"
 #include "printer/print_hash.hpp"
@@ -23,6 +24,7 @@ struct SliceOptions {
   profiles::ProfileChoice profiles;
   std::string out_dir;
   bool quiet = false;
+  bool strict = false;
 };
 
 std::string duration_text(double seconds) {
@@ -89,20 +91,27 @@ std::string summary_text(const std::filesystem::path& gcode_path,
 int run_slice(const SliceOptions& options) {
   const std::filesystem::path part(options.part);
   profiles::ProfileLoader loader;
-  const auto settings = loader.load(options.profiles);
-  const auto mesh = geometry::StlReader::read(options.part);
-  const auto stack = geometry::Slicer::slice(mesh, settings, settings.get_bool("mesh_embed"));
+  auto choice = options.profiles;
+  if (options.strict) choice.overrides.push_back("repair_part=false");
+  const auto settings = loader.load(choice);
+  const auto part_mesh =
+      geometry::MeshRepair::load(options.part, geometry::RepairOptions::from(settings));
+  const auto stack =
+      geometry::Slicer::slice(part_mesh.mesh, settings, settings.get_bool("mesh_embed"));
   const printer::GcodeWriter writer(settings);
 
   const std::string stem = part.stem().string();
   const std::string gcode_name = stem + ".gcode";
   printer::AtomicFileSet files(options.out_dir);
   const auto summary = writer.write(stack, files.open(gcode_name));
-  const auto manifest = printer::PrintManifest::make(stack, settings, summary,
-                                                     printer::Sha256::file_hex(part), gcode_name);
+  auto manifest = printer::PrintManifest::make(stack, settings, summary,
+                                               printer::Sha256::file_hex(part), gcode_name);
+  manifest["mesh_repair"] = part_mesh.report.to_json();
   files.open(printer::PrintManifest::file_name(stem)) << manifest.dump(2) << "\n";
   files.commit();
 
+  if (!options.quiet && !part_mesh.report.summary().empty())
+    std::cout << part.filename().string() << ": " << part_mesh.report.summary() << "\n";
   if (!options.quiet)
     std::cout << summary_text(files.directory() / gcode_name, settings, stack, summary);
   return exit_ok;
@@ -112,8 +121,12 @@ int run_slice(const SliceOptions& options) {
 
 void add_slice_command(CLI::App& app, CommandBody& body) {
   auto options = std::make_shared<SliceOptions>();
-  auto* command = app.add_subcommand("slice", "Slice an STL into G-code and a manifest");
-  command->add_option("part", options->part, "The part (binary or ASCII STL)")->required();
+  auto* command =
+      app.add_subcommand("slice", "Slice a part's mesh into G-code and a manifest (repaired)");
+  command
+      ->add_option("part", options->part,
+                   "The part: STL (binary or ASCII), OBJ, OFF, PLY or 3MF; repaired as read")
+      ->required();
   command
       ->add_option("--printer", options->profiles.printer, "Printer profile: a name or a YAML file")
       ->required();
@@ -128,6 +141,8 @@ void add_slice_command(CLI::App& app, CommandBody& body) {
                       "Override a setting: key=value (repeatable)");
   command->add_option("-o,--output", options->out_dir, "Output directory")->required();
   command->add_flag("-q,--quiet", options->quiet, "Print nothing on success");
+  command->add_flag("--strict", options->strict,
+                    "Refuse a mesh with any defect instead of repairing it (repair_part=false)");
   command->callback([&body, options] { body = [options] { return run_slice(*options); }; });
 }
 

@@ -342,6 +342,9 @@ std::string event_words(const Json& event) {
       parts.push_back(fmt::format("{} artifact{}: {}", artifacts.size(),
                                   artifacts.size() == 1 ? "" : "s", join(files, ", ")));
     }
+    // A mesh job's repair: "repaired: welded 8 vertices, ...".
+    if (std::string repair = text(member(event, "mesh_repair"), "summary"); !repair.empty())
+      parts.push_back(repair);
     return join(parts, "; ");
   }
   if (type == "awaiting-bed-clear") {
