@@ -11,6 +11,8 @@
 
 #include "geometry/cgal/polygon_soup_reader.hpp"
 #include "geometry/mesh_check.hpp"
+#include "geometry/off_reader.hpp"
+#include "geometry/ply_reader.hpp"
 #include "geometry/stl_reader.hpp"
 #include "geometry/three_mf_reader.hpp"
 
@@ -40,7 +42,9 @@ TriangleMesh MeshReader::read(const std::string& path, std::vector<std::string>*
   if (!std::ifstream(path))
     throw MeshError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   if (format == "3mf") return ThreeMfReader::read(path, fixes);
-  return PolygonSoupReader::read(path, format);
+  if (format == "off") return OffReader::read(path);
+  if (format == "ply") return PlyReader::read(path);
+  return PolygonSoupReader::read_obj(path);
 }
 
 }  // namespace zipfab::geometry

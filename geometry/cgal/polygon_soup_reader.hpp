@@ -1,5 +1,7 @@
-// PolygonSoupReader: reads OBJ, OFF and PLY files through CGAL's IO into a triangle soup
-// (polygons split into fans), for the mesh repair to weld and orient.
+// PolygonSoupReader: reads OBJ files through CGAL's IO into a triangle soup (polygons split into
+// fans), for the mesh repair to weld and orient. CGAL's OBJ reader goes line by line, so a
+// hostile file costs no more than its size; its OFF and PLY readers trust the header's counts,
+// so zipfab reads those formats itself (OffReader, PlyReader).
 #pragma once
 
 #include <string>
@@ -10,9 +12,9 @@ namespace zipfab::geometry {
 
 class PolygonSoupReader {
  public:
-  // `format` is "obj", "off" or "ply". Throws MeshError naming the file for what is not a mesh
-  // of that format, and for a facet that names a point the file does not have.
-  static TriangleMesh read(const std::string& path, const std::string& format);
+  // Throws MeshError naming the file for what is not an OBJ mesh, and for a facet that names a
+  // point the file does not have.
+  static TriangleMesh read_obj(const std::string& path);
 };
 
 }  // namespace zipfab::geometry

@@ -35,6 +35,10 @@ using Polygon = std::array<std::size_t, 3>;
 namespace pmp = CGAL::Polygon_mesh_processing;
 
 constexpr double pi = 3.14159265358979323846;
+// Filling searches a triangulation of the hole's border: fast for the holes a tessellation
+// leaves (a few edges), cubic in the worst case, so a border of thousands of tiny edges is
+// refused rather than filled for minutes.
+constexpr std::size_t max_hole_edges = 1000;
 
 std::string name_of(const TriangleMesh& mesh) {
   return mesh.source().empty() ? std::string("mesh") : mesh.source();
@@ -91,10 +95,17 @@ void fill_holes(Surface& surface, const TriangleMesh& soup, bool soup_was_manifo
   if (holes.empty()) return;
   std::size_t border_edges = 0;
   const Hole* largest = &holes.front();
+  std::size_t largest_edges = 0;
   for (const auto& hole : holes) {
     border_edges += hole.edges;
     if (hole.perimeter_mm > largest->perimeter_mm) largest = &hole;
+    largest_edges = std::max(largest_edges, hole.edges);
   }
+  if (largest->perimeter_mm <= max_hole_perimeter_mm && largest_edges > max_hole_edges)
+    throw MeshError(fmt::format(
+        "{}: open mesh: a hole of {} edges is more than the {} zipfab fills (its perimeter is "
+        "{:.2f} mm)",
+        name_of(soup), largest_edges, max_hole_edges, largest->perimeter_mm));
   if (largest->perimeter_mm > max_hole_perimeter_mm) {
     if (!soup_was_manifold)
       throw MeshError(fmt::format(
@@ -226,6 +237,18 @@ TriangleMesh to_triangle_mesh(const Surface& surface, const std::string& source)
 }  // namespace
 
 SurfaceRepairResult SurfaceRepair::repair(const TriangleMesh& soup, double max_hole_perimeter_mm) {
+  try {
+    return repair_soup(soup, max_hole_perimeter_mm);
+  } catch (const CGAL::Failure_exception& failure) {
+    // A soup CGAL's preconditions refuse is a mesh that cannot be repaired, not a crash.
+    throw MeshError(
+        fmt::format("{}: cannot be repaired: CGAL refused it ({})", name_of(soup),
+                    failure.message().empty() ? failure.expression() : failure.message()));
+  }
+}
+
+SurfaceRepairResult SurfaceRepair::repair_soup(const TriangleMesh& soup,
+                                               double max_hole_perimeter_mm) {
   SurfaceRepairResult result;
   std::vector<Point> points;
   points.reserve(soup.vertex_count());

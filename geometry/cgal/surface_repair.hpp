@@ -25,9 +25,12 @@ class SurfaceRepair {
   // cavity stays a cavity, an overlapping body stays a body: the slicer takes the union); an
   // outermost body that faces in is turned out, with what it contains. Throws MeshError, naming
   // soup.source(), for what cannot be repaired safely: a hole whose perimeter exceeds
-  // `max_hole_perimeter_mm`, non-manifold edges that leave the surface open, a hole CGAL cannot
-  // fill.
+  // `max_hole_perimeter_mm` or has more than 1000 edges, non-manifold edges that leave the
+  // surface open, a hole CGAL cannot fill, a soup CGAL's preconditions refuse.
   static SurfaceRepairResult repair(const TriangleMesh& soup, double max_hole_perimeter_mm);
+
+ private:
+  static SurfaceRepairResult repair_soup(const TriangleMesh& soup, double max_hole_perimeter_mm);
 };
 
 }  // namespace zipfab::geometry

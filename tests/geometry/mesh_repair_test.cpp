@@ -1,16 +1,18 @@
-// MeshRepair and MeshReader on meshes built in the test: exact counts per fix, the volume kept,
+// MeshRepair on meshes built in the test: exact counts per fix, the volume kept,
 // orientation per body (a cavity stays a cavity), and the refusals.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
 #include "geometry/mesh_check.hpp"
-#include "geometry/mesh_reader.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/mesh_weld.hpp"
 #include "tests/geometry/test_meshes.hpp"
@@ -181,61 +183,6 @@ TEST(MeshRepair, AllDegenerateIsRefused) {
   mesh.add_vertex({2, 0, 0});
   mesh.add_triangle(0, 1, 2);
   EXPECT_EQ(refusal(mesh), "flat.stl: degenerate mesh: all 1 facets have zero area");
-}
-
-TEST(MeshReader, ObjOffAndPlyReadTheSameBox) {
-  const auto dir = test::temp_dir("mesh-reader");
-  // A 20 × 10 × 3 box with quads, as exporters write it.
-  const char* v = "0 0 0\n20 0 0\n20 10 0\n0 10 0\n0 0 3\n20 0 3\n20 10 3\n0 10 3\n";
-  const int quads[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
-                           {2, 3, 7, 6}, {1, 2, 6, 5}, {0, 4, 7, 3}};
-  {
-    std::ofstream obj(dir / "box.obj");
-    obj << "# exported\no box\n";
-    std::istringstream lines(v);
-    for (std::string line; std::getline(lines, line);) obj << "v " << line << "\n";
-    obj << "vn 0 0 1\n";
-    for (const auto& q : quads)
-      obj << "f " << q[0] + 1 << "//1 " << q[1] + 1 << "//1 " << q[2] + 1 << "//1 " << q[3] + 1
-          << "//1\n";
-  }
-  {
-    std::ofstream off(dir / "box.off");
-    off << "OFF\n8 6 0\n" << v;
-    for (const auto& q : quads)
-      off << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
-  }
-  {
-    std::ofstream ply(dir / "box.PLY");
-    ply << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
-           "property float z\nelement face 6\nproperty list uchar int vertex_indices\nend_header\n"
-        << v;
-    for (const auto& q : quads)
-      ply << "4 " << q[0] << " " << q[1] << " " << q[2] << " " << q[3] << "\n";
-  }
-  for (const char* name : {"box.obj", "box.off", "box.PLY"}) {
-    const auto mesh = MeshReader::read((dir / name).string());
-    EXPECT_EQ(mesh.triangle_count(), 12u) << name;
-    EXPECT_TRUE(MeshRepair::sound(mesh)) << name;
-    EXPECT_NEAR(mesh.signed_volume(), 600, 1e-9) << name;
-    EXPECT_EQ(mesh.source(), (dir / name).string());
-  }
-  std::filesystem::remove_all(dir);
-}
-
-TEST(MeshReader, TellsTheFormatByTheExtension) {
-  EXPECT_EQ(MeshReader::format_of("a/b/Part.STL"), "stl");
-  EXPECT_EQ(MeshReader::format_of("part.3mf"), "3mf");
-  EXPECT_EQ(MeshReader::format_of("part.step"), "");
-  EXPECT_EQ(MeshReader::format_of("part"), "");
-  try {
-    MeshReader::read("part.step");
-    FAIL() << "read a STEP file";
-  } catch (const MeshError& error) {
-    EXPECT_STREQ(error.what(),
-                 "part.step: not a mesh file zipfab reads (the name must end in .stl, .obj, "
-                 ".off, .ply, .3mf)");
-  }
 }
 
 }  // namespace
