@@ -107,16 +107,20 @@ int submit(const SubmitOptions& options) {
 void add_submit_command(CLI::App& app, CommandBody& body) {
   auto options = std::make_shared<SubmitOptions>();
   auto* command = app.add_subcommand(
-      "submit", "Queue a design (.yaml), STL or G-code file on zipfabd; prints the job number");
+      "submit",
+      "Queue a design (.yaml), a part's mesh (.stl .3mf .obj .off .ply) or G-code on zipfabd; "
+      "prints the job number");
   command->add_option("file", options->file, "The file to print (zipfabd reads it by path)")
       ->required();
   command->add_option("--printer", options->printer,
                       "Printer name (zipfab printers); needed when zipfabd has several");
   command->add_option("--name", options->name, "Job name (default: the file's stem)");
-  command->add_option("--mesh", options->mesh, "Mesh profile to embed (STL jobs)");
+  command->add_option("--mesh", options->mesh, "Mesh profile to embed (mesh jobs)");
   command->add_option("--material", options->material, "Material profile (default: the printer's)");
   command->add_option("--set", options->set, "Setting override key=value (repeatable)");
-  command->add_option("--kind", options->kind, "design | stl | gcode (default: by extension)")
+  command
+      ->add_option("--kind", options->kind,
+                   "design | stl (any mesh file) | gcode (default: by extension)")
       ->check(CLI::IsMember({"design", "stl", "gcode"}));
   command->add_flag("--watch", options->watch, "Then follow the job like `status --watch`");
   command->add_flag("--follow", options->follow,
