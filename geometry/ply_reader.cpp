@@ -154,7 +154,8 @@ Header parse_header(const std::string& path, const std::string& text) {
       Element element;
       double count = -1;
       words >> element.name >> count;
-      if (!words || count < 0 || count != std::floor(count))
+      // Checked against the file's size before the body is read; here only against a count.
+      if (!words || count < 0 || count != std::floor(count) || count > 1e15)
         fail(line, "element NAME COUNT expected");
       element.count = static_cast<std::size_t>(count);
       header.elements.push_back(element);
@@ -228,7 +229,8 @@ TriangleMesh PlyReader::read(const std::string& path) {
         for (std::size_t k = 0; k < n; ++k) {
           const double v = body.value(p.size, p.real, p.is_signed);
           if (keep) {
-            if (v < 0 || v != std::floor(v)) body.fail(fmt::format("{} is not a point's index", v));
+            if (v < 0 || v != std::floor(v) || v >= 4294967296.0)
+              body.fail(fmt::format("{} is not a point's index", v));
             corners.push_back(static_cast<std::size_t>(v));
           }
         }
