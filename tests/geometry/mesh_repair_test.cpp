@@ -71,6 +71,21 @@ TEST(MeshRepair, WeldsCornersWithinTheToleranceOnly) {
   EXPECT_EQ(MeshWeld::weld(two, MeshWeld::tolerance_mm(two, 0.01), nullptr).vertex_count(), 16u);
 }
 
+// Far from the origin the weld's grid cells reach 1e11: their hash overflowed a signed product
+// (fuzz_mesh_reader, UBSan). A box there, one facet reversed so the full repair runs.
+TEST(MeshRepair, FarCoordinatesWeldWithoutOverflow) {
+  const auto box = test::box(1e9, -1e9, 0, 20, 10, 3);
+  TriangleMesh mesh(box.source());
+  for (const auto& v : box.vertices()) mesh.add_vertex(v);
+  for (std::size_t t = 0; t < box.triangle_count(); ++t) {
+    const auto& tri = box.triangles()[t];
+    mesh.add_triangle(tri[0], t == 0 ? tri[2] : tri[1], t == 0 ? tri[1] : tri[2]);
+  }
+  const auto result = repaired(mesh);
+  EXPECT_EQ(result.report.reoriented_facets, 1u);
+  EXPECT_NEAR(result.mesh.signed_volume(), 600, 1);
+}
+
 TEST(MeshRepair, ReversedFacetsAreTurnedToAgreeWithTheirNeighbours) {
   auto mesh = test::tessellated_box(20, 10, 3, 4, 3, 2);
   TriangleMesh broken(mesh.source());
