@@ -168,10 +168,42 @@ class Reader {
       add_object(object.get(), m, 0);
     }
     if (mesh_.empty()) fail("its build holds no mesh");
-    return std::move(mesh_);
+    DWORD unit = NMR::MODELUNIT_MILLIMETER;
+    if (NMR::lib3mf_model_getunit(model.get(), &unit) != LIB3MF_OK) fail("its unit cannot be read");
+    return in_millimetres(unit);
   }
 
  private:
+  // The model's coordinates in mm: a 3MF may be written in µm, cm, inches, feet or metres.
+  TriangleMesh in_millimetres(DWORD unit) {
+    double mm = 1;
+    switch (unit) {
+      case NMR::MODELUNIT_MICROMETER:
+        mm = 0.001;
+        break;
+      case NMR::MODELUNIT_CENTIMETER:
+        mm = 10;
+        break;
+      case NMR::MODELUNIT_INCH:
+        mm = 25.4;
+        break;
+      case NMR::MODELUNIT_FOOT:
+        mm = 304.8;
+        break;
+      case NMR::MODELUNIT_METER:
+        mm = 1000;
+        break;
+      default:
+        break;
+    }
+    if (mm == 1) return std::move(mesh_);
+    TriangleMesh scaled(path_);
+    scaled.reserve(mesh_.vertex_count(), mesh_.triangle_count());
+    for (const auto& v : mesh_.vertices()) scaled.add_vertex({v.x * mm, v.y * mm, v.z * mm});
+    for (const auto& t : mesh_.triangles()) scaled.add_triangle(t[0], t[1], t[2]);
+    return scaled;
+  }
+
   std::string path_;
   std::string file_;
   TriangleMesh mesh_;

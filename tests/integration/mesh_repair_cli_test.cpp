@@ -211,3 +211,43 @@ TEST(MeshRepairCli, ThreeMfAndObjFromPrusaSlicerSliceAsTheStlDoes) {
     EXPECT_EQ(sliced.manifest["layers"].size(), reference.manifest["layers"].size()) << format;
   }
 }
+
+// A 3MF written in inches (the format allows µm, mm, cm, in, ft and m): sliced in millimetres.
+TEST(MeshRepairCli, AThreeMfInInchesIsSlicedInMillimetres) {
+  const auto dir = fresh_dir("repair-3mf-inch");
+  const auto file = dir / "inch-box.3mf";
+  const auto script = dir / "make_3mf.py";
+  std::ofstream(script)
+      << "import sys, zipfile\n"
+         "v = [(x, y, z) for z in (0, 0.2) for y in (0, 0.5) for x in (0, 1)]\n"
+         "f = [(0,2,3),(0,3,1),(4,5,7),(4,7,6),(0,1,5),(0,5,4),(2,6,7),(2,7,3),(0,4,6),(0,6,2),"
+         "(1,3,7),(1,7,5)]\n"
+         "model = ('<?xml version=\"1.0\" encoding=\"UTF-8\"?><model unit=\"inch\" "
+         "xmlns=\"http://schemas.microsoft.com/3dmanufacturing/core/2015/02\"><resources><object "
+         "id=\"1\" type=\"model\"><mesh><vertices>' + ''.join('<vertex x=\"%g\" y=\"%g\" "
+         "z=\"%g\"/>' "
+         "% p for p in v) + '</vertices><triangles>' + ''.join('<triangle v1=\"%d\" v2=\"%d\" "
+         "v3=\"%d\"/>' % t for t in f) + '</triangles></mesh></object></resources><build><item "
+         "objectid=\"1\"/></build></model>')\n"
+         "z = zipfile.ZipFile(sys.argv[1], 'w')\n"
+         "z.writestr('[Content_Types].xml', '<?xml version=\"1.0\" encoding=\"UTF-8\"?><Types "
+         "xmlns=\"http://schemas.openxmlformats.org/package/2006/content-types\"><Default "
+         "Extension=\"rels\" "
+         "ContentType=\"application/vnd.openxmlformats-package.relationships+xml\"/>"
+         "<Default Extension=\"model\" "
+         "ContentType=\"application/vnd.ms-package.3dmanufacturing-3dmodel+xml\"/></Types>')\n"
+         "z.writestr('_rels/.rels', '<?xml version=\"1.0\" encoding=\"UTF-8\"?><Relationships "
+         "xmlns=\"http://schemas.openxmlformats.org/package/2006/relationships\"><Relationship "
+         "Target=\"/3D/3dmodel.model\" Id=\"rel0\" "
+         "Type=\"http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel\"/></"
+         "Relationships>')\n"
+         "z.writestr('3D/3dmodel.model', model)\n"
+         "z.close()\n";
+  const auto made = run_shell("/usr/bin/python3 " + script.string() + " " + file.string());
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const auto sliced = slice(file);
+  ASSERT_EQ(sliced.result.exit_code, 0) << sliced.result.err;
+  EXPECT_NE(sliced.result.out.find("part 25.4 × 12.7 × 5.08 mm"), std::string::npos)
+      << sliced.result.out;
+  EXPECT_NEAR(filament_volume_mm3(sliced.filament_mm) / (25.4 * 12.7 * 5.08), 1.0, 0.05);
+}
