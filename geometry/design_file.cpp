@@ -2,11 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "geometry/design_reader.hpp"
+#include "geometry/text_file.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::geometry {
@@ -35,11 +34,9 @@ const std::vector<std::string>& DesignHeader::keys() {
 }
 
 DesignFile DesignFile::load(const std::string& path, const DesignKindRegistry& kinds) {
-  std::ifstream in(path);
-  if (!in) throw DesignError(fmt::format("{}: cannot read the design file", path));
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse(text.str(), path, kinds);
+  const auto text = read_text_file(path);
+  if (!text) throw DesignError(fmt::format("{}: cannot read the design file", path));
+  return parse(*text, path, kinds);
 }
 
 DesignFile DesignFile::parse(const std::string& text, const std::string& source,

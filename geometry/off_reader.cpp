@@ -5,13 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 #include <vector>
 
 #include "geometry/mesh_check.hpp"
 #include "geometry/soup_builder.hpp"
+#include "geometry/text_file.hpp"
 
 namespace zipfab::geometry {
 
@@ -69,11 +69,9 @@ class Lines {
 };
 
 std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(fmt::format("{}: cannot open", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  auto text = read_text_file(path);
+  if (!text) throw MeshError(fmt::format("{}: cannot open", path));
+  return std::move(*text);
 }
 
 }  // namespace

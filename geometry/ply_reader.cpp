@@ -8,12 +8,12 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <sstream>
 #include <vector>
 
 #include "geometry/mesh_check.hpp"
 #include "geometry/soup_builder.hpp"
+#include "geometry/text_file.hpp"
 
 namespace zipfab::geometry {
 
@@ -189,11 +189,9 @@ Header parse_header(const std::string& path, const std::string& text) {
 }
 
 std::string file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw MeshError(fmt::format("{}: cannot open", path));
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  auto text = read_text_file(path);
+  if (!text) throw MeshError(fmt::format("{}: cannot open", path));
+  return std::move(*text);
 }
 
 }  // namespace
