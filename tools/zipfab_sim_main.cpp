@@ -87,10 +87,28 @@ int main(int argc, char** argv) {
                "M105's report on a line of its own, then a plain ok (Repetier's layout)");
   app.add_option("--plain-oks-from-line", plain_oks_from,
                  "From line N on, oks lose N, P and B although ADVANCED_OK was offered");
+  std::string line_rules = "marlin2";
+  app.add_option(
+         "--line-rules", line_rules,
+         "An unnumbered line with a checksum: marlin2 runs it unchecked, marlin1 refuses it")
+      ->check(CLI::IsMember({"marlin1", "marlin2"}))
+      ->capture_default_str();
+  double latency_ms = 0;
+  app.add_option("--reply-latency-ms", latency_ms, "Replies reach the host this much later")
+      ->check(CLI::Range(0.0, 10000.0))
+      ->capture_default_str();
+  double poll_ms = 0;
+  app.add_option("--serial-poll-ms", poll_ms,
+                 "The firmware reads its RX ring once per main loop of about this long")
+      ->check(CLI::Range(0.0, 1000.0))
+      ->capture_default_str();
   app.add_option("--thermal-runaway-at-s", runaway_at,
                  "Thermal runaway T seconds after start (then halted)");
   CLI11_PARSE(app, argc, argv);
   o.emergency_parser = !no_ep;
+  o.refuse_unnumbered_checksum = line_rules == "marlin1";
+  o.reply_latency_s = latency_ms / 1000.0;
+  o.serial_poll_s = poll_ms / 1000.0;
   o.banner = !no_banner;
   o.prompt_support = !no_prompts;
   o.host_action_commands = !no_actions;

@@ -19,6 +19,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr const char* kErrLineNo = "Line Number is not Last Line Number+1, Last Line: ";
 constexpr const char* kErrChecksum = "checksum mismatch, Last Line: ";
 constexpr const char* kErrNoChecksum = "No Checksum with line number, Last Line: ";
+constexpr const char* kErrNoLineNumber = "No Line Number with checksum, Last Line: ";
 constexpr const char* kErrKilled = "Error:Printer halted. kill() called!";
 constexpr const char* kBusyProcessing = "busy: processing";
 constexpr const char* kBusyPausedForUser = "busy: paused for user";
@@ -79,6 +80,7 @@ SimFirmware::SimFirmware(const SimOptions& options, EntrySink on_entry, EventSin
       on_entry_(std::move(on_entry)),
       on_event_(std::move(on_event)),
       rng_(options.seed),
+      loop_rng_(options.seed ^ 0x9e3779b97f4a7c15ULL),
       rx_capacity_(options.rx_buffer_bytes > 1 ? options.rx_buffer_bytes - 1 : 1),
       hotend_(options.hotend_tau_s, options.ambient_c, options.heat_time_scale),
       bed_(options.bed_tau_s, options.ambient_c, options.heat_time_scale),
@@ -234,6 +236,17 @@ void SimFirmware::read_serial(double now_s) {
   }
 }
 
+void SimFirmware::poll_serial(double now_s) {
+  if (opt_.serial_poll_s <= 0) {
+    read_serial(now_s);
+    return;
+  }
+  if (now_s < next_serial_s_ || rx_.empty()) return;
+  read_serial(now_s);
+  const double loop = 0.5 + std::uniform_real_distribution<double>(0.0, 1.0)(loop_rng_);
+  next_serial_s_ = now_s + opt_.serial_poll_s * loop;
+}
+
 void SimFirmware::line_error(const char* message, double now_s) {
   print(std::string("Error:") + message + std::to_string(last_n_));
   // gcode_line_error: "Clear out the RX buffer" - whatever has arrived is gone, even half lines
@@ -325,6 +338,11 @@ void SimFirmware::handle_line(std::string line, double now_s) {
       stall_after = true;
     }
   } else {
+    if (opt_.refuse_unnumbered_checksum && command.find('*') != std::string::npos) {
+      ++stats_.other_line_errors;  // Marlin 1.x: a checksum needs a line number
+      line_error(kErrNoLineNumber, now_s);
+      return;
+    }
     ++stats_.unnumbered_lines;
   }
 
@@ -431,7 +449,7 @@ void SimFirmware::run(double now_s) {
     return;
   }
   for (int guard = 0; guard < 1000000; ++guard) {
-    read_serial(now_s);
+    poll_serial(now_s);
     if (dropping_ && rx_free() > 0) {
       event("overflow", std::nullopt, burst_, now_s);
       dropping_ = false;
@@ -486,7 +504,12 @@ double SimFirmware::next_wakeup_s(double now_s) const {
   if (halted_) return rx_.empty() ? t : now_s;
   if (autoreport_s_ > 0) t = std::min(t, next_autoreport_s_);
   t = std::min(t, timers_.next_deadline_s());
-  if (!rx_.empty() && queue_.size() < static_cast<std::size_t>(opt_.bufsize)) return now_s;
+  if (!rx_.empty() && queue_.size() < static_cast<std::size_t>(opt_.bufsize)) {
+    if (next_serial_s_ > now_s)
+      t = std::min(t, next_serial_s_);  // the next main loop
+    else
+      return now_s;
+  }
   if (queue_.empty()) return t;
   const Command& c = queue_.front();
   switch (c.phase) {

@@ -65,6 +65,7 @@ class SimFirmware {
 
   // serial input
   void read_serial(double now_s);
+  void poll_serial(double now_s);  // read_serial once per main loop (serial_poll_s)
   void handle_line(std::string line, double now_s);
   void line_error(const char* message, double now_s);
   void emergency_parse(char c, double now_s);
@@ -100,6 +101,8 @@ class SimFirmware {
   EntrySink on_entry_;
   EventSink on_event_;
   std::mt19937_64 rng_;
+  std::mt19937_64 loop_rng_;  // the main loop's duration: apart from rng_, so faults stay put
+  double next_serial_s_ = 0;
   std::string out_;
   double last_run_s_ = 0;
 

@@ -21,14 +21,24 @@ struct SimOptions {
   bool autoreport_temp = true;        // Cap:AUTOREPORT_TEMP (M155)
   bool banner = true;                 // print "start" and the boot banner on open and on reset
   std::string firmware_version = "2.1.2";
+  // --line-rules marlin2|marlin1: what an unnumbered line with a checksum gets (the tail of a
+  // line cut by a flush). Marlin 2.x runs it unchecked; Marlin 1.x refused it ("No Line Number
+  // with checksum") with the same flush, Resend and ok as any bad line.
+  bool refuse_unnumbered_checksum = false;
 
   // ---- time ---------------------------------------------------------------------------------
   double time_scale = 0.0;  // --time-scale: real s per simulated s of motion/dwell; 0 = instant
   double heat_time_scale = 0.0;  // --heat-time-scale: same for heating; 0 = heaters jump to target
   long baud = 115200;            // --baud: 10 bits per byte, both directions; 0 = no byte delay
-  double keepalive_s = 2.0;      // busy: keepalive interval (Marlin DEFAULT_KEEPALIVE_INTERVAL)
-  double hotend_tau_s = 12.0;    // first-order heating time constant of the hotend (simulated s)
-  double bed_tau_s = 25.0;       // ... of the bed
+  double reply_latency_s = 0;    // --reply-latency-ms: replies reach the host this much later
+                                 // (a USB bridge's latency timer, the host's scheduling)
+  // --serial-poll-ms: Marlin reads its RX ring once per main loop, and a loop while printing
+  // takes a while (planner, display): after each read the next comes 0.5-1.5 times this later,
+  // so a refused line's flush cuts the line behind it at any byte (0: read at once).
+  double serial_poll_s = 0;
+  double keepalive_s = 2.0;    // busy: keepalive interval (Marlin DEFAULT_KEEPALIVE_INTERVAL)
+  double hotend_tau_s = 12.0;  // first-order heating time constant of the hotend (simulated s)
+  double bed_tau_s = 25.0;     // ... of the bed
   double ambient_c = 25.0;
   double temp_window_c = 1.0;    // M109/M190 are done within this of the target (TEMP_WINDOW)
   double max_feed_mm_s = 200.0;  // moves faster than this take this feed (also G28 and G0 w/o F)

@@ -213,7 +213,8 @@ void SimPrinter::Impl::run() {
 
   std::deque<std::pair<double, char>> wire;  // bytes on their way to the UART
   double last_arrival = 0;
-  double cursor = 0;  // firmware time
+  double cursor = 0;                                   // firmware time
+  std::deque<std::pair<double, std::string>> delayed;  // output not yet due (reply latency)
   std::string tx;
   double tx_next = 0;
   bool tx_blocked = false;
@@ -288,11 +289,13 @@ void SimPrinter::Impl::run() {
     // 2. the firmware, up to now
     process(now);
 
-    // 3. its output, paced at the baud rate
+    // 3. its output, after the reply latency, paced at the baud rate
     std::string out = fw.take_output();
-    if (!out.empty()) {
-      if (tx.empty()) tx_next = std::max(tx_next, now);
-      tx += out;
+    if (!out.empty()) delayed.emplace_back(now + opt.reply_latency_s, std::move(out));
+    while (!delayed.empty() && delayed.front().first <= now) {
+      if (tx.empty()) tx_next = std::max(tx_next, delayed.front().first);
+      tx += delayed.front().second;
+      delayed.pop_front();
       if (tx.size() > kMaxTxBytes) tx.erase(0, tx.size() - kMaxTxBytes);
     }
     write_tx(now);
@@ -321,6 +324,7 @@ void SimPrinter::Impl::run() {
       }
     }
     if (!tx.empty() && !tx_blocked) next = std::min(next, tx_next);
+    if (!delayed.empty()) next = std::min(next, delayed.front().first);
     double wait_s = std::clamp(next - elapsed(), 0.0, 0.1);
     pollfd fds[2] = {{wake[0], POLLIN, 0}, {master, 0, 0}};
     if (wire.size() < kWireBytes) fds[1].events |= POLLIN;
@@ -340,8 +344,8 @@ void SimPrinter::Impl::run() {
 
   // Best effort: the last replies, then the stats line.
   if (!fw.disconnect_requested()) {
-    std::string out = fw.take_output();
-    tx += out;
+    for (auto& [due, text] : delayed) tx += text;
+    tx += fw.take_output();
     if (!tx.empty()) {
       [[maybe_unused]] const auto n = ::write(master, tx.data(), tx.size());
     }
