@@ -61,6 +61,8 @@ PauseReason pause_reason_of(printer::PauseReason reason) {
       return PauseReason::operator_request;
     case printer::PauseReason::not_responding:
       return PauseReason::printer_not_responding;
+    case printer::PauseReason::stray_command:
+      return PauseReason::stray_command;
     case printer::PauseReason::none:
       break;
   }
@@ -592,6 +594,15 @@ void Daemon::on_plate_message(long long id, int plate, const std::string& text) 
          false);
 }
 
+void Daemon::on_plate_link(long long id, int plate, const std::string& event,
+                           const nlohmann::json& fields) {
+  auto it = jobs_.find(id);
+  if (it == jobs_.end() || is_final(it->second.job.status)) return;
+  nlohmann::json with = fields;
+  with["plate"] = plate;
+  record(it->second, event, it->second.job.status, with, event == "stray-command");
+}
+
 void Daemon::on_plate_finished(long long id, int plate, const printer::PrintJobState& state) {
   auto it = jobs_.find(id);
   if (it == jobs_.end()) return;
@@ -733,8 +744,14 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
     std::uint64_t acked = j.commands_acked;
     int layer = j.last_acked_layer;
     std::uint64_t line = j.last_acked_line;
+    nlohmann::json link = {{"window", nullptr},
+                           {"resend_requests", nullptr},
+                           {"stray_acks", j.stray_acks},
+                           {"stray_commands", j.stray_commands}};
     if (entry->streaming) {
       const auto live = session.snapshot();
+      link["window"] = live.credit_window ? "credit" : "ping-pong";
+      link["resend_requests"] = live.resend_requests;
       if (live.commands_acked >= acked) {
         acked = live.commands_acked;
         layer = live.last_acked_layer;
@@ -770,7 +787,8 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
            {"commands", plate ? plate->commands : 0},
            {"percent", std::floor(fraction * 1000) / 10},
            {"eta_s", eta},
-           {"last_acked_line", line}};
+           {"last_acked_line", line},
+           {"link", link}};
   }
   out["state"] = state;
   out["job"] = job;
@@ -1071,7 +1089,9 @@ printer::ResumePoint Daemon::resume_point_of(const Job& job) {
   const auto& pause = *job.pause;
   printer::ResumePoint point;
   point.pause.reason = pause.reason == PauseReason::mesh ? printer::PauseReason::mesh
-                                                         : printer::PauseReason::operator_request;
+                       : pause.reason == PauseReason::stray_command
+                           ? printer::PauseReason::stray_command
+                           : printer::PauseReason::operator_request;
   point.pause.message = pause.message;
   point.pause.layer = pause.layer;
   point.pause.marker_z = pause.marker_z;

@@ -93,6 +93,8 @@ class Daemon : public PrinterSessionListener {
   void on_plate_paused(long long job, int plate, const printer::PauseEvent& event) override;
   void on_plate_resumed(long long job, int plate, const printer::ResumeEvent& event) override;
   void on_plate_message(long long job, int plate, const std::string& text) override;
+  void on_plate_link(long long job, int plate, const std::string& event,
+                     const nlohmann::json& fields) override;
   void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) override;
 
   // The control socket's methods.

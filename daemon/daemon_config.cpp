@@ -250,10 +250,12 @@ class Parser {
   }
 
   void parse_sim(const YAML::Node& node, const std::string& prefix, SimConfig& sim) {
-    auto keys = check_keys(node, prefix,
-                           {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "seed",
-                            "baud", "program", "stall_at_line", "stall_s", "stepper_timeout_s",
-                            "idle_timeout_s", "idle_timeout_style", "inactivity_shutdown_s"});
+    auto keys =
+        check_keys(node, prefix,
+                   {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "drop_ok_rate",
+                    "reply_latency_ms", "serial_poll_ms", "line_rules", "seed", "baud", "program",
+                    "stall_at_line", "stall_s", "stepper_timeout_s", "idle_timeout_s",
+                    "idle_timeout_style", "inactivity_shutdown_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     if (keys.contains("time_scale"))
       sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
@@ -266,6 +268,26 @@ class Parser {
       if (sim.corrupt_rate > 1)
         throw error(keys["corrupt_rate"], key("corrupt_rate"),
                     fmt::format("must be between 0 and 1 (is {})", keys["corrupt_rate"].Scalar()));
+    }
+    if (keys.contains("drop_ok_rate")) {
+      sim.drop_ok_rate = non_negative(keys["drop_ok_rate"], key("drop_ok_rate"));
+      if (sim.drop_ok_rate > 1)
+        throw error(keys["drop_ok_rate"], key("drop_ok_rate"),
+                    fmt::format("must be between 0 and 1 (is {})", keys["drop_ok_rate"].Scalar()));
+    }
+    for (auto [name, field] : {std::pair{"reply_latency_ms", &sim.reply_latency_ms},
+                               std::pair{"serial_poll_ms", &sim.serial_poll_ms}}) {
+      if (!keys.contains(name)) continue;
+      *field = non_negative(keys[name], key(name));
+      if (*field > 1000)
+        throw error(keys[name], key(name),
+                    fmt::format("{} ms is more than a second", keys[name].Scalar()));
+    }
+    if (keys.contains("line_rules")) {
+      sim.line_rules = string_value(keys["line_rules"], key("line_rules"));
+      if (sim.line_rules != "marlin1" && sim.line_rules != "marlin2")
+        throw error(keys["line_rules"], key("line_rules"),
+                    fmt::format("'{}' is not marlin1 or marlin2", excerpt(sim.line_rules)));
     }
     if (keys.contains("seed")) sim.seed = count_value(keys["seed"], key("seed"));
     if (keys.contains("baud")) {

@@ -15,6 +15,10 @@ struct SimConfig {
   double heat_time_scale = 0.05;  // real s per simulated s of heating
   bool advanced_ok = false;
   double corrupt_rate = 0;
+  double drop_ok_rate = 0;      // oks the firmware never sends
+  double reply_latency_ms = 0;  // replies reach zipfabd this much later
+  double serial_poll_ms = 0;    // the firmware reads its RX ring once per main loop this long
+  std::string line_rules = "marlin2";  // marlin2: unnumbered lines run unchecked; marlin1: refused
   std::uint64_t seed = 1;
   long baud = 0;                    // 0: no byte delay
   std::int64_t stall_at_line = -1;  // >= 0: stop answering when this line arrives ...

@@ -34,11 +34,12 @@ constexpr std::array<std::pair<JobStatus, std::string_view>, 10> kStatusNames{{
     {JobStatus::failed, "failed"},
     {JobStatus::interrupted, "interrupted"},
 }};
-constexpr std::array<std::pair<PauseReason, std::string_view>, 4> kReasonNames{{
+constexpr std::array<std::pair<PauseReason, std::string_view>, 5> kReasonNames{{
     {PauseReason::none, "none"},
     {PauseReason::mesh, "mesh"},
     {PauseReason::operator_request, "operator"},
     {PauseReason::printer_not_responding, "printer-not-responding"},
+    {PauseReason::stray_command, "stray-command"},
 }};
 constexpr std::array<std::pair<Confirmation, std::string_view>, 3> kConfirmationNames{{
     {Confirmation::mesh_placed, "mesh-placed"},
@@ -114,7 +115,7 @@ void apply_event(Job& job, const Json& event) {
     return std::runtime_error(
         fmt::format("job {}: journal event {} ({}): {}", job_id, seq, excerpt(type), what));
   };
-  static const std::array<std::string_view, 22> known{"submitted",
+  static const std::array<std::string_view, 24> known{"submitted",
                                                       "preparing",
                                                       "prepared",
                                                       "ready",
@@ -135,7 +136,9 @@ void apply_event(Job& job, const Json& event) {
                                                       "recovered",
                                                       "message",
                                                       "requested",
-                                                      "waiting-for-printer"};
+                                                      "waiting-for-printer",
+                                                      "window",
+                                                      "stray-command"};
   if (std::find(known.begin(), known.end(), type) == known.end()) {
     job.last_seq = std::max(job.last_seq, seq);
     return;  // a newer daemon's event: nothing this one knows to take from it
@@ -266,12 +269,16 @@ void apply_event(Job& job, const Json& event) {
     } else if (type == "plate-done") {
       take(event, "plate", job.plate);
       take_progress();
+    } else if (type == "stray-command") {
+      // The count is the streamer's, per plate: the job adds them up.
+      ++job.stray_acks;
+      if (event.value("ran_command", true)) ++job.stray_commands;
     } else if (type == "done") {
       take_message();  // "2 plate(s) printed", "nothing to print; 3 artifacts in …"
       job.pause.reset();
       job.waiting_since_unix_s = 0;
     }
-    // preparing, ready, confirmed, resends, error, message, requested, recovered:
+    // preparing, ready, confirmed, resends, error, message, requested, recovered, window:
     // only the state.
     job.status = *next;
     job.last_seq = std::max(job.last_seq, seq);
@@ -433,6 +440,7 @@ Json Job::to_json() const {
         {"commands_total", commands_total},
         {"layers", current ? current->layers : 0},
         {"percent", percent}}},
+      {"link", {{"stray_acks", stray_acks}, {"stray_commands", stray_commands}}},
   };
 }
 

@@ -23,7 +23,8 @@ enum class JobStatus {
   interrupted,
 };
 
-enum class PauseReason { none, mesh, operator_request, printer_not_responding };
+// stray_command: the printer acknowledged a line zipfabd never numbered (docs/protocol.md).
+enum class PauseReason { none, mesh, operator_request, printer_not_responding, stray_command };
 
 // What job.resume must be told; it has to fit the pause.
 enum class Confirmation { mesh_placed, bed_cleared, resume };
@@ -109,6 +110,11 @@ struct Job {
   std::uint64_t last_acked_line = 0;
   int last_acked_layer = -1;
   std::uint64_t commands_acked = 0;
+
+  // Oks of lines zipfabd never numbered, over the whole job ("stray-command" events): all of
+  // them, and those whose line ran as a command.
+  std::uint64_t stray_acks = 0;
+  std::uint64_t stray_commands = 0;
 
   std::uint64_t last_seq = 0;  // seq of the last journal event applied
 

@@ -59,6 +59,23 @@ class PrinterSession::Observer : public printer::StreamerObserver {
       this_session->listener_.on_plate_message(job, plate, text);
     });
   }
+  void on_window(const printer::WindowChange& change) override {
+    auto state = session_.snapshot();
+    link("window", {{"window", change.credit ? "credit" : "ping-pong"},
+                    {"reason", change.reason},
+                    {"lines_sent", state.lines_sent},
+                    {"last_acked_line", state.last_acked_file_line}});
+  }
+  void on_stray(const printer::StrayCommand& stray) override {
+    link("stray-command", {{"count", stray.count},
+                           {"ran_command", stray.ran_command},
+                           {"firmware_said", stray.firmware_said},
+                           {"ok", stray.ok},
+                           {"lines_in_flight", stray.lines_in_flight},
+                           {"file_lines_in_flight", stray.file_lines_in_flight},
+                           {"pausing", stray.pausing},
+                           {"message", stray.message}});
+  }
   void on_acked(std::uint64_t file_line, int layer, std::uint64_t commands_acked) override {
     if (run_.on_acked) run_.on_acked(file_line, layer, commands_acked);
     if (layer == last_layer_) return;
@@ -76,6 +93,14 @@ class PrinterSession::Observer : public printer::StreamerObserver {
   }
 
  private:
+  void link(const std::string& event, nlohmann::json fields) {
+    const long long job = run_.job;
+    const int plate = run_.plate;
+    session_.post([this_session = &session_, job, plate, event, fields = std::move(fields)] {
+      this_session->listener_.on_plate_link(job, plate, event, fields);
+    });
+  }
+
   PrinterSession& session_;
   const PlateRun& run_;
   bool skip_pause_;

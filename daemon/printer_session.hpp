@@ -51,6 +51,10 @@ class PrinterSessionListener {
   // A resume got past its checks; event.timers_restored is what it sent to restore the timers.
   virtual void on_plate_resumed(long long job, int plate, const printer::ResumeEvent& event) = 0;
   virtual void on_plate_message(long long job, int plate, const std::string& text) = 0;
+  // What the link did that the journal keeps: "window" (the streamer changed its window) and
+  // "stray-command" (an ok for a line zipfabd never numbered); `fields` are the event's.
+  virtual void on_plate_link(long long job, int plate, const std::string& event,
+                             const nlohmann::json& fields) = 0;
   // The plate's print ended (done, cancelled, failed, interrupted); `state.message` says why.
   virtual void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) = 0;
 };

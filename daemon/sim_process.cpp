@@ -105,6 +105,15 @@ std::filesystem::path SimProcess::ensure_running() {
     args.push_back("--corrupt-rate");
     args.push_back(fmt::format("{}", config_.corrupt_rate));
   }
+  for (auto [flag, value] : {std::pair{"--drop-ok-rate", config_.drop_ok_rate},
+                             std::pair{"--reply-latency-ms", config_.reply_latency_ms},
+                             std::pair{"--serial-poll-ms", config_.serial_poll_ms}}) {
+    if (value <= 0) continue;
+    args.push_back(flag);
+    args.push_back(fmt::format("{}", value));
+  }
+  args.push_back("--line-rules");
+  args.push_back(config_.line_rules);
   for (auto [flag, seconds] :
        {std::pair{"--stepper-timeout-s", config_.stepper_timeout_s},
         std::pair{"--idle-timeout-s", config_.idle_timeout_s},

@@ -56,6 +56,8 @@ std::string HostPause::message_for(PauseReason reason, const std::string& mesh_n
                                                       : "Place mesh " + mesh_name + ", confirm";
     case PauseReason::not_responding:
       return "Printer not responding";
+    case PauseReason::stray_command:
+      return "Stray move: check part";
     case PauseReason::operator_request:
     case PauseReason::none:
       break;

@@ -42,6 +42,8 @@ std::string_view to_string(PauseReason reason) {
       return "operator";
     case PauseReason::not_responding:
       return "not_responding";
+    case PauseReason::stray_command:
+      return "stray_command";
   }
   return "?";
 }

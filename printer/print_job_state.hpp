@@ -27,6 +27,8 @@ enum class PauseReason {
   operator_request,  // manual pause (CLI, daemon, //action:pause)
   not_responding,  // no reply, not even to M105: nothing lost, resume re-sends from the firmware's
                    // line
+  stray_command,   // the firmware ran a line the host did not number (the tail of a flushed
+                   // line): look at the part, then resume or cancel
 };
 
 std::string_view to_string(JobState state);
@@ -60,6 +62,13 @@ struct PrintJobState {
   std::uint64_t lines_resent = 0;     // of those, re-sends
   std::uint64_t resend_requests = 0;  // Resend requests acted on (duplicates not counted)
   std::uint64_t timeouts = 0;         // M105 probes after silence
+  std::uint64_t lines_sent_credit = 0;  // of lines_sent, written while the credit window was on
+  bool credit_window = false;           // the window now: credit (true) or ping-pong
+  std::uint64_t window_switches = 0;    // changes of window after the handshake
+  // Oks of lines the host never numbered (the tails of flushed lines): all of them, and those
+  // whose line ran as a command (not answered "Unknown command").
+  std::uint64_t stray_acks = 0;
+  std::uint64_t stray_commands = 0;
 
   double fraction_done() const {
     return bytes_total ? static_cast<double>(bytes_acked) / static_cast<double>(bytes_total) : 0.0;

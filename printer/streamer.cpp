@@ -71,6 +71,9 @@ StreamerOptions StreamerOptions::from_settings(const profiles::Settings& setting
   options.max_line_bytes = static_cast<std::size_t>(settings.get_int("max_line_bytes"));
   options.baud = static_cast<long>(settings.get_int("serial_baud"));
   options.keepalive_command = settings.get_string("pause_keepalive_gcode");
+  options.credit_clean_lines = static_cast<std::uint64_t>(settings.get_int("credit_clean_lines"));
+  options.stray_command =
+      settings.get_string("stray_command") == "warn" ? StrayPolicy::warn : StrayPolicy::pause;
   options.history_lines =
       std::max<std::size_t>(512, 4 * static_cast<std::size_t>(options.command_buffer_lines));
   return options;
@@ -84,6 +87,7 @@ Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptio
       observer_(observer),
       protocol_(options.max_line_bytes),
       host_pause_(settings),
+      window_(options.window, options.credit_clean_lines),
       idle_timeout_s_(settings.get_real("idle_timeout_s")),
       idle_timeout_stops_motors_(settings.get_bool("idle_timeout_stops_motors")) {
   options_.history_lines = std::max<std::size_t>(
@@ -109,10 +113,11 @@ void Streamer::restore_pause(const ResumePoint& point) {
   if (connected_ || source_) throw StreamError("Streamer::restore_pause after connect() or run()");
   const PauseEvent& pause = point.pause;
   const std::string file = path_->string();
-  if (pause.reason != PauseReason::mesh && pause.reason != PauseReason::operator_request) {
+  if (pause.reason != PauseReason::mesh && pause.reason != PauseReason::operator_request &&
+      pause.reason != PauseReason::stray_command) {
     throw InputError(
-        fmt::format("{}: cannot continue a pause with reason '{}': only mesh and "
-                    "operator pauses leave the printer parked",
+        fmt::format("{}: cannot continue a pause with reason '{}': only mesh, operator and "
+                    "stray-command pauses leave the printer parked",
                     file, to_string(pause.reason)));
   }
   // A pause() parks after every line sent was acknowledged; a marker pause after every line
@@ -255,6 +260,7 @@ void Streamer::connect() {
   }
 
   // 2. M110 N0: numbering starts again at 1. Retried: the first bytes after a boot can be lost.
+  window_.numbering_reset();
   bool numbered = false;
   for (int attempt = 0; attempt < 5 && !numbered; ++attempt) {
     if (remaining() == Clock::duration::zero()) break;
@@ -298,8 +304,11 @@ void Streamer::connect() {
   }
   if (is_final(job_.state)) throw StreamError(link_.description() + ": " + job_.message);
   if (firmware_.capability("ADVANCED_OK")) firmware_.advanced_ok = true;
-  credit_mode_ = options_.window == WindowMode::credit ||
-                 (options_.window == WindowMode::automatic && firmware_.advanced_ok);
+  WindowChange window = window_.start(firmware_.advanced_ok);
+  {
+    std::lock_guard lock(mutex_);
+    job_.credit_window = window.credit;
+  }
   if (firmware_.capability("AUTOREPORT_TEMP") && options_.autoreport_interval_s > 0) {
     queue_.push_back(fmt::format("M155 S{}", options_.autoreport_interval_s));
     while (!idle() && !is_final(job_.state)) {
@@ -308,7 +317,7 @@ void Streamer::connect() {
     }
   }
   logger()->debug("connected to {} ({}), {} window", firmware_.name(), link_.description(),
-                  credit_mode_ ? "credit" : "ping-pong");
+                  window_.credit() ? "credit" : "ping-pong");
   if (!restoring_) set_state(JobState::idle);
 }
 
@@ -365,7 +374,7 @@ bool Streamer::idle() const {
 
 bool Streamer::window_allows(std::size_t bytes) const {
   if (inflight_.empty()) return true;
-  if (!credit_mode_) return false;
+  if (!window_.credit()) return false;
   // Lines the last ok showed in the command queue have left the receive ring; every other
   // line in flight may still be in it (or on its way), and those must fit the ring and the
   // free queue slots.
@@ -485,6 +494,7 @@ void Streamer::write_line(const std::string& framed, InFlight entry) {
   {
     std::lock_guard lock(mutex_);
     ++job_.lines_sent;
+    if (window_.credit()) ++job_.lines_sent_credit;
   }
   try {
     link_.write(framed + "\n");
@@ -538,9 +548,16 @@ void Streamer::handle_line(const std::string& line) {
     settle_deadline_ = now + settle_quiet_;
   }
   if (phase_ == Phase::paused && pause_watch_.check_text(line, now)) notify_attention();
+  if (reply.kind != ReplyKind::temperature && reply.kind != ReplyKind::ok) {
+    // Marlin answers an unnumbered tail that is no command with this, then its ok.
+    bool unknown =
+        reply.kind == ReplyKind::echo && reply.text.find("Unknown command") != std::string::npos;
+    unknown_command_ = unknown ? reply.text : std::string();
+  }
   switch (reply.kind) {
     case ReplyKind::ok:
       handle_ok(reply);
+      unknown_command_.clear();
       break;
     case ReplyKind::resend:
       if (reply.line) handle_resend(*reply.line);
@@ -593,6 +610,7 @@ void Streamer::ack_front() {
   inflight_bytes_ -= std::min(inflight_bytes_, entry.bytes);
   if (!entry.m105) probe_rounds_ = 0;
   if (entry.n && *entry.n == repeat_line_) repeats_ = 0;  // the troublesome line got through
+  if (entry.n && !settling_) window_changed(window_.acknowledged());
   if (!entry.source) return;
   std::uint64_t acked = 0;
   {
@@ -624,6 +642,15 @@ void Streamer::ack_through_number(std::int64_t n) {
 }
 
 void Streamer::handle_ok(const PrinterReply& reply) {
+  bool unnumbered =
+      std::any_of(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
+  bool m110 = std::any_of(inflight_.begin(), inflight_.end(),
+                          [](const InFlight& f) { return LineProtocol::is_m110(f.command); });
+  if (window_.classify(reply, unnumbered, m110) != WindowPolicy::OkKind::normal) {
+    stray_ack(reply);
+    return;
+  }
+  if (reply.ok_line) window_.note_ok_line(*reply.ok_line);
   if (settling_) {
     // An ok after a Resend belongs to a rejected line, unless it names an accepted one.
     if (reply.ok_line && *reply.ok_line < settle_line_) {
@@ -688,6 +715,51 @@ void Streamer::handle_ok(const PrinterReply& reply) {
   ack_front();
 }
 
+void Streamer::stray_ack(const PrinterReply& reply) {
+  StrayCommand stray;
+  stray.ran_command = unknown_command_.empty();
+  stray.firmware_said = unknown_command_;
+  stray.ok = reply.raw;
+  for (const auto& f : inflight_) {
+    if (f.n) stray.lines_in_flight.push_back(*f.n);
+    if (f.source) stray.file_lines_in_flight.push_back(f.source->file_line);
+  }
+  {
+    std::lock_guard lock(mutex_);
+    stray.count = ++job_.stray_acks;
+    if (stray.ran_command) ++job_.stray_commands;
+  }
+  stray.pausing = stray.ran_command && options_.stray_command == StrayPolicy::pause &&
+                  phase_ == Phase::streaming && !is_final(job_.state);
+  std::string lines = stray.lines_in_flight.empty()
+                          ? std::string("no line in flight")
+                          : fmt::format("lines {} to {} in flight", stray.lines_in_flight.front(),
+                                        stray.lines_in_flight.back());
+  std::string what = stray.ran_command
+                         ? "the printer ran a line zipfab did not number (the tail of a line its "
+                           "receive buffer flushed; it may have moved or extruded out of order)"
+                         : "the printer received a line zipfab did not number and ran nothing (" +
+                               stray.firmware_said + ")";
+  stray.message =
+      fmt::format("{}: '{}', {}{}", what, reply.raw, lines,
+                  stray.pausing ? "; pausing: look at the part, then resume or cancel" : "");
+  logger()->warn("{}", stray.message);
+  if (observer_) contained("streamer: on_stray", [&] { observer_->on_stray(stray); });
+  window_changed(window_.line_error("a stray acknowledgement"));
+  if (stray.pausing) begin_pause(PauseReason::stray_command, job_.last_acked_layer, 0, 0);
+}
+
+void Streamer::window_changed(const std::optional<WindowChange>& change) {
+  if (!change) return;
+  {
+    std::lock_guard lock(mutex_);
+    job_.credit_window = change->credit;
+    ++job_.window_switches;
+  }
+  logger()->info("window: {} ({})", change->credit ? "credit" : "ping-pong", change->reason);
+  if (observer_) contained("streamer: on_window", [&] { observer_->on_window(*change); });
+}
+
 void Streamer::resync_lost_oks() {
   // Each probe was answered, yet only probes were acknowledged: the printer is idle and has
   // everything it ever took. Every line is numbered, so taking the lines in flight as
@@ -710,7 +782,7 @@ bool Streamer::bare_ok_means_plain_oks() {
   // first, one line in flight at a time, as for a firmware without ADVANCED_OK.
   if (++bare_oks_ < 3) return false;
   firmware_.advanced_ok = false;
-  credit_mode_ = false;
+  window_changed(window_.plain_oks());
   message(
       "the printer's oks stopped naming their lines (ADVANCED_OK): each ok now acknowledges the "
       "oldest line, and one line is sent at a time");
@@ -744,6 +816,7 @@ void Streamer::handle_resend(std::int64_t line) {
     std::lock_guard lock(mutex_);
     ++job_.resend_requests;
   }
+  window_changed(window_.line_error(fmt::format("the printer refused a line (Resend: {})", line)));
   // Lines before the requested one were accepted.
   while (!inflight_.empty() && inflight_.front().n && *inflight_.front().n < line) ack_front();
   while (!inflight_.empty() && !inflight_.front().n) ack_front();

@@ -24,6 +24,7 @@
 #include "printer/print_job_state.hpp"
 #include "printer/printer_reply.hpp"
 #include "printer/temperature_tracker.hpp"
+#include "printer/window_policy.hpp"
 
 namespace zipfab::profiles {
 class Settings;
@@ -46,15 +47,10 @@ struct FirmwareInfo {
   std::string name() const;  // FIRMWARE_NAME, or "unknown firmware"
 };
 
-// How many lines may be in flight.
-enum class WindowMode {
-  automatic,  // credit window when the firmware reports ADVANCED_OK, ping-pong otherwise
-  ping_pong,  // one line, wait for its ok
-  credit,     // up to the free buffer slots the oks report, within the receive buffer
-};
-
 struct StreamerOptions {
   WindowMode window = WindowMode::automatic;
+  std::uint64_t credit_clean_lines = 1000;         // credit_clean_lines (auto: back to credit)
+  StrayPolicy stray_command = StrayPolicy::pause;  // stray_command
   std::size_t rx_buffer_bytes = 128;  // rx_buffer_bytes: never more bytes unacknowledged
   int command_buffer_lines = 4;       // command_buffer_lines: slots before the first B report
   std::size_t max_line_bytes = 96;    // max_line_bytes
@@ -111,6 +107,18 @@ struct ResumePoint {
   std::uint64_t commands_acked = 0;  // file commands acknowledged (0: counted from the file)
 };
 
+// The firmware acknowledged a line the host never numbered (see WindowPolicy::classify).
+struct StrayCommand {
+  std::uint64_t count = 0;    // stray acknowledgements of this job so far, this one included
+  bool ran_command = true;    // false: the firmware answered "Unknown command" (it ran nothing)
+  std::string firmware_said;  // that answer, or ""
+  std::string ok;             // the ok as received
+  std::vector<std::int64_t> lines_in_flight;        // line numbers in flight when the ok came
+  std::vector<std::uint64_t> file_lines_in_flight;  // their file lines (file commands only)
+  bool pausing = false;                             // stray_command: pause, and the print will park
+  std::string message;  // one line for the operator that says all of the above
+};
+
 // What the streamer tells its user (the CLI, the daemon). Called on the streamer's thread;
 // implementations must not block for long (hand the event to another thread).
 class StreamerObserver {
@@ -121,6 +129,8 @@ class StreamerObserver {
   virtual void on_temperatures(const TemperatureTracker& /*temperatures*/) {}
   virtual void on_message(const std::string& /*text*/) {}
   virtual void on_resumed(const ResumeEvent& /*event*/) {}
+  virtual void on_window(const WindowChange& /*change*/) {}
+  virtual void on_stray(const StrayCommand& /*stray*/) {}
   // Once per acknowledged line of the file, in file order (re-sends and host sequences are not
   // reported), after snapshot() shows it.
   virtual void on_acked(std::uint64_t /*file_line*/, int /*layer*/,
@@ -172,7 +182,7 @@ class Streamer {
   PrintJobState snapshot() const;
   TemperatureTracker temperatures() const;
   const FirmwareInfo& firmware() const { return firmware_; }
-  bool credit_window() const { return credit_mode_; }
+  bool credit_window() const { return window_.credit(); }
   // The firmware said "start" (booted or reset) during connect().
   bool firmware_announced_start() const { return firmware_announced_start_; }
 
@@ -220,6 +230,10 @@ class Streamer {
   void handle_line(const std::string& line);
   void handle_ok(const PrinterReply& reply);
   void handle_resend(std::int64_t line);
+  // An ok WindowPolicy::classify found stray: counted, reported, and (stray_command: pause)
+  // the print parks once the lines in flight are settled.
+  void stray_ack(const PrinterReply& reply);
+  void window_changed(const std::optional<WindowChange>& change);
   // Under ADVANCED_OK, a bare ok for a numbered line: true once the firmware has evidently
   // stopped naming its lines (the window falls back to plain oks and ping-pong).
   bool bare_ok_means_plain_oks();
@@ -270,7 +284,8 @@ class Streamer {
   bool connected_ = false;
   bool firmware_announced_start_ = false;
   bool restoring_ = false;  // restore_pause() until the park position is verified
-  bool credit_mode_ = false;
+  WindowPolicy window_;
+  std::string unknown_command_;  // the line before this one was "echo:Unknown command ..."
   Phase phase_ = Phase::connecting;
 
   std::optional<std::filesystem::path> path_;

@@ -39,6 +39,8 @@ const std::vector<SettingDef>& build_table() {
       {"rx_buffer_bytes", T::integer, G::printer, "bytes", "128", 32, 65536, {}, "Firmware serial receive buffer size (Marlin RX_BUFFER_SIZE)."},
       {"command_buffer_lines", T::integer, G::printer, "lines", "4", 1, 256, {}, "Firmware command queue length (Marlin BUFSIZE)."},
       {"max_line_bytes", T::integer, G::printer, "bytes", "96", 32, 1024, {}, "Longest line the firmware accepts (Marlin MAX_CMD_SIZE)."},
+      {"credit_clean_lines", T::integer, G::printer, "lines", "1000", 0, 100000000, {}, "Window `auto`: after a line error the streamer sends one line at a time (a tail of a flushed line cannot then run out of order); after this many lines acknowledged without an error it takes the credit window again (0 = never)."},
+      {"stray_command", T::choice, G::printer, "", "pause", 0, 0, {"pause", "warn"}, "What an ok for a line zipfab never numbered gets (the firmware ran the tail of a flushed line, perhaps a move out of order): `pause` parks the print for the operator to look at the part, `warn` only says so."},
       {"max_acceleration_mm_s2", T::real, G::printer, "mm/s²", "1000", 50, 100000, {}, "Acceleration used for the time estimate."},
       {"max_z_speed_mm_s", T::real, G::printer, "mm/s", "10", 0.5, 200, {}, "Fastest Z move (layer changes, lifts)."},
       {"idle_timeout_s", T::real, G::printer, "s", "0", 0, 604800, {}, "The shortest of the firmware's own idle and safety timers that end a pause on an idle machine (Marlin's hotend idle timeout, Prusa's safety timer, Klipper's [idle_timeout]); 0 = none. Shown to the operator and used for the keep-awake interval."},

@@ -38,7 +38,9 @@ const std::vector<std::string> new_settings = {"sheet_width",
                                                "pause_rehome_gcode",
                                                "repair_part",
                                                "repair_weld_tolerance",
-                                               "repair_max_hole_perimeter"};
+                                               "repair_max_hole_perimeter",
+                                               "credit_clean_lines",
+                                               "stray_command"};
 
 std::string canonical_manifest_hash(const fs::path& file) {
   json manifest = json::parse(read_text(file));

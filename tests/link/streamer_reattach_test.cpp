@@ -401,7 +401,7 @@ TEST(StreamerReattach, RestoreRefusesAPauseThatDoesNotFitTheFile) {
       << attempt(pause);
 
   pause.reason = PauseReason::not_responding;
-  EXPECT_NE(attempt(pause).find("only mesh and operator pauses"), std::string::npos);
+  EXPECT_NE(attempt(pause).find("only mesh, operator and stray-command pauses"), std::string::npos);
 
   pause.reason = PauseReason::mesh;
   pause.marker_file_line = gcode.pause_file_line;

@@ -41,6 +41,7 @@ struct GcodeShape {
   bool relative_e = false;
   std::string pause_kind = "mesh";
   int heat_c = 210;
+  int feed_mm_min = 0;  // feed of the moves; 0: 1500 for a layer's first, 1800 for the others
 };
 
 // Short segments along a circle of radius 20 mm, like the curved teeth of a chain.
@@ -85,7 +86,10 @@ inline TestGcode make_gcode(const std::filesystem::path& path, const GcodeShape&
       e += de;
       char move[96];
       std::snprintf(move, sizeof move, "G1 X%.3f Y%.3f E%.5f F%d", 100 + 20 * std::cos(angle),
-                    100 + 20 * std::sin(angle), shape.relative_e ? de : e, i == 0 ? 1500 : 1800);
+                    100 + 20 * std::sin(angle), shape.relative_e ? de : e,
+                    shape.feed_mm_min > 0 ? shape.feed_mm_min
+                    : i == 0              ? 1500
+                                          : 1800);
       emit(move);
     }
     if (layer == shape.pause_after_layer) {
@@ -146,6 +150,22 @@ class RecordingObserver : public printer::StreamerObserver {
     std::lock_guard lock(mutex_);
     messages_.push_back(text);
   }
+  void on_window(const printer::WindowChange& change) override {
+    std::lock_guard lock(mutex_);
+    windows_.push_back(change);
+  }
+  void on_stray(const printer::StrayCommand& stray) override {
+    std::lock_guard lock(mutex_);
+    strays_.push_back(stray);
+  }
+  std::vector<printer::WindowChange> windows() const {
+    std::lock_guard lock(mutex_);
+    return windows_;
+  }
+  std::vector<printer::StrayCommand> strays() const {
+    std::lock_guard lock(mutex_);
+    return strays_;
+  }
   std::vector<printer::PauseEvent> pauses() const {
     std::lock_guard lock(mutex_);
     return pauses_;
@@ -159,6 +179,8 @@ class RecordingObserver : public printer::StreamerObserver {
   mutable std::mutex mutex_;
   std::vector<printer::PauseEvent> pauses_;
   std::vector<std::string> messages_;
+  std::vector<printer::WindowChange> windows_;
+  std::vector<printer::StrayCommand> strays_;
 };
 
 // Options for tests: short timeouts (the simulator answers at once), many probes before

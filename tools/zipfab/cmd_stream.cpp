@@ -55,6 +55,13 @@ class EventQueue : public printer::StreamerObserver {
   };
   void on_paused(const printer::PauseEvent& event) override { push({event, {}}); }
   void on_message(const std::string& text) override { push({std::nullopt, text}); }
+  void on_window(const printer::WindowChange& change) override {
+    push({std::nullopt,
+          fmt::format("window: {} ({})", change.credit ? "credit" : "ping-pong", change.reason)});
+  }
+  void on_stray(const printer::StrayCommand& stray) override {
+    push({std::nullopt, stray.message});
+  }
   void on_state(const printer::PrintJobState&) override { wake_.notify_all(); }
 
   std::optional<Event> wait_for(std::chrono::milliseconds timeout) {
@@ -251,6 +258,14 @@ int run_stream(const StreamOptions& options) {
         }
         continue;
       }
+      if (pause.reason == printer::PauseReason::stray_command && options.yes) {
+        // The part may be spoilt: a person decides (stray_command=warn only warns).
+        std::cerr << "zipfab: " << pause.message << "; not resuming without the operator "
+                  << "(--yes does not answer this; --set stray_command=warn only warns)\n";
+        streamer.cancel();
+        cancelled = true;
+        continue;
+      }
       if (pause.attention) {
         // Never a blind resume: --yes does not answer this one.
         const bool rehome = pause.attention->position_lost;
@@ -273,8 +288,10 @@ int run_stream(const StreamOptions& options) {
           "{:.3f} E {:.5f}\n  {}\n",
           pause.layer, pause.recorded.z, pause.recorded.x, pause.recorded.y, pause.recorded.z,
           pause.recorded.e, pause.message);
-      std::string question =
-          pause.reason == printer::PauseReason::mesh ? "Mesh placed and taut?" : "Resume printing?";
+      std::string question = pause.reason == printer::PauseReason::mesh ? "Mesh placed and taut?"
+                             : pause.reason == printer::PauseReason::stray_command
+                                 ? "The part looks right: resume printing?"
+                                 : "Resume printing?";
       if (options.yes) {
         std::cerr << question << " yes (--yes)\n";
         streamer.resume();
@@ -302,10 +319,12 @@ int run_stream(const StreamOptions& options) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   std::cerr << fmt::format(
       "zipfab: {}: {}\n  {} of {} commands acknowledged, {} lines sent ({} re-sent, {} resend "
-      "requests, {} probes), {} bytes written in {:.2f} s ({} window)\n",
+      "requests, {} probes), {} bytes written in {:.2f} s ({} window at the end, {} of the lines "
+      "sent in credit, {} window changes)\n  {} stray acknowledgements ({} ran a command)\n",
       printer::to_string(job.state), job.message, job.commands_acked, job.commands_total,
       job.lines_sent, job.lines_resent, job.resend_requests, job.timeouts, link->bytes_written(),
-      elapsed, streamer.credit_window() ? "credit" : "ping-pong");
+      elapsed, streamer.credit_window() ? "credit" : "ping-pong", job.lines_sent_credit,
+      job.window_switches, job.stray_acks, job.stray_commands);
   return job.state == printer::JobState::done ? exit_ok : exit_failure;
 }
 

@@ -222,6 +222,10 @@ std::string waiting_text(const Json& job, const std::string& mesh) {
         "`zipfab resume`",
         message.empty() ? std::string() : " (" + message + ")");
   }
+  if (reason == "stray-command") {
+    return "paused: the printer ran a line zipfab did not number (a move may have run out of "
+           "order) — look at the part, then run `zipfab resume` or `zipfab cancel`";
+  }
   return "paused by the operator — run `zipfab resume`";
 }
 
@@ -258,6 +262,19 @@ std::string resume_question(const Json& job, const std::string& confirmation) {
   return fmt::format("Resume printing job {}? [y/N] ", integer(job, "id"));
 }
 
+std::string link_line(const Json& link) {
+  if (!link.is_object()) return {};
+  long long strays = integer(link, "stray_acks");
+  long long ran = integer(link, "stray_commands");
+  std::string stray_text = strays == 0
+                               ? "no stray acknowledgement"
+                               : fmt::format("{} stray acknowledgement{} ({} ran a command)",
+                                             strays, strays == 1 ? "" : "s", ran);
+  if (!member(link, "window").is_string()) return strays == 0 ? std::string() : stray_text;
+  return fmt::format("link: {} window, {} resend requests, {}", text(link, "window"),
+                     integer(link, "resend_requests"), stray_text);
+}
+
 std::vector<std::string> printer_block(const Json& printer_status, const std::string& mesh) {
   std::vector<std::string> lines;
   std::string head =
@@ -282,6 +299,8 @@ std::vector<std::string> printer_block(const Json& printer_status, const std::st
   }
   lines.push_back(fmt::format("  job {} {}", integer(job, "id"), text(job, "name")));
   lines.push_back("  " + job_progress_line(printer_status));
+  if (std::string link = link_line(member(job, "link")); !link.empty())
+    lines.push_back("  " + link);
   std::string waiting = waiting_text(job, mesh);
   if (!waiting.empty()) lines.push_back("  " + waiting);
   return lines;
@@ -378,6 +397,11 @@ std::string event_words(const Json& event) {
       out += "; needs attention: " + attention;
     return out;
   }
+  if (type == "window") {
+    return fmt::format("plate {}: {} window ({})", integer(event, "plate"), text(event, "window"),
+                       text(event, "reason"));
+  }
+  if (type == "stray-command") return text(event, "message");
   if (type == "requested") {
     return fmt::format("{} by {}", text(event, "action"), user_text(member(event, "user")));
   }

@@ -43,6 +43,9 @@ std::string job_progress_line(const nlohmann::json& printer_status);
 // What a waiting job needs, for `zipfab status`: "paused: lay the mesh M over plate 2 and pull it
 // taut — run `zipfab resume`"; "" when it is not waiting.
 std::string waiting_text(const nlohmann::json& job, const std::string& mesh);
+// printer.status job.link → "link: ping-pong window, 12 resend requests, 1 stray acknowledgement
+// (1 ran a command)"; without a live link only the strays (or "").
+std::string link_line(const nlohmann::json& link);
 // The TUI's banner: "PLATE 2: LAY THE MESH M OVER THE PART, pull it taut, then press M to
 // confirm mesh placed"; "" when the job is not waiting for the mesh or the bed.
 std::string banner_text(const nlohmann::json& job, const std::string& mesh);

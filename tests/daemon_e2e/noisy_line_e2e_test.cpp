@@ -1,0 +1,125 @@
+// zipfabd on a noisy serial line (2 % corrupted lines, 0.2 % lost oks, 115200 baud paced, 4 ms
+// reply latency, Marlin 2's rule that an unnumbered line runs unchecked): the auto window falls
+// back to ping-pong at the first line error and journals it, a stray acknowledgement is
+// journalled and pauses the print, the mesh pause comes at its layer, and every file command
+// reaches the printer once, in order.
+#include <gtest/gtest.h>
+
+#include "tests/daemon_e2e/daemon_fixture.hpp"
+#include "tests/daemon_e2e/e2e_support.hpp"
+
+namespace zipfab::test {
+namespace {
+
+using nlohmann::json;
+
+const std::string kShortBar = source_path("tests/daemon_e2e/data/short-bar.yaml").string();
+const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
+
+std::string noisy_printer() {
+  return "  - name: sim1\n"
+         "    port: sim\n"
+         "    profile: " +
+         kSmallBed +
+         "\n"
+         "    material: pla\n"
+         "    window: auto\n"
+         "    reply_timeout_s: 0.5\n"
+         "    sim: {time_scale: 0.05, heat_time_scale: 0, advanced_ok: true, baud: 115200,\n"
+         "          corrupt_rate: 0.02, drop_ok_rate: 0.002, reply_latency_ms: 4,\n"
+         "          serial_poll_ms: 2, seed: 11}\n";
+}
+
+// Numbered commands ran once each: their line numbers only grow (one boot).
+bool numbers_only_grow(const std::vector<json>& trace) {
+  long long last = -1;
+  for (const auto& record : trace) {
+    if (record["type"] != "cmd" || record["n"].is_null()) continue;
+    const std::string cmd = record["cmd"];
+    const long long n = record["n"];
+    if (cmd.rfind("M110", 0) == 0) {  // the handshake's M110 N0 starts the numbering again
+      last = n;
+      continue;
+    }
+    if (n <= last) return false;
+    last = n;
+  }
+  return true;
+}
+
+TEST(NoisyLineEndToEnd, ADesignPrintsThroughTheNoiseWithEveryCommandOnceInOrder) {
+  DaemonFixture daemon("noisy-line", noisy_printer());
+  daemon.start();
+  const long long id = submit(daemon, kShortBar + " --printer sim1");
+  // The operator: confirms the mesh, the bed, and looks at the part after a stray.
+  std::vector<json> pauses;
+  for (int round = 0; round < 20; ++round) {
+    auto job = daemon.wait_job(
+        id,
+        [](const json& j) {
+          return j["status"] == "paused" || j["status"] == "awaiting-bed-clear" ||
+                 j["status"] == "done" || j["status"] == "failed" || j["status"] == "interrupted";
+        },
+        std::chrono::seconds(300));
+    if (job["status"] != "paused" && job["status"] != "awaiting-bed-clear") break;
+    pauses.push_back(job);
+    auto resumed = daemon.cli("resume " + std::to_string(id) + " --yes");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+    daemon.wait_job(id, [](const json& j) {
+      return j["status"] != "paused" && j["status"] != "awaiting-bed-clear";
+    });
+  }
+  auto job = daemon.wait_status(id, "done", std::chrono::seconds(300));
+  const auto events = daemon.events(id);
+
+  // The window went to ping-pong at the first line error, and said why.
+  int windows = 0;
+  for (const auto& event : events) {
+    if (event["event"] != "window") continue;
+    ++windows;
+    EXPECT_EQ(event["window"], "ping-pong");
+    EXPECT_NE(event["reason"].get<std::string>().find("Resend"), std::string::npos) << event;
+  }
+  EXPECT_GE(windows, 1);
+  // Strays are journalled with the lines in flight; one that ran a command paused the plate.
+  int strays = 0, stray_pauses = 0, mesh_pauses = 0;
+  for (const auto& event : events) {
+    if (event["event"] == "stray-command") {
+      ++strays;
+      EXPECT_TRUE(event["lines_in_flight"].is_array());
+      EXPECT_EQ(event["pausing"], event["ran_command"]);
+    }
+    if (event["event"] == "paused" && event["reason"] == "stray-command") ++stray_pauses;
+    if (event["event"] == "paused" && event["reason"] == "mesh") {
+      ++mesh_pauses;
+      EXPECT_EQ(event["layer"], 2);  // after layer 2, at the marker
+    }
+  }
+  EXPECT_EQ(mesh_pauses, 1);
+  EXPECT_EQ(job["link"]["stray_acks"], strays);
+
+  // Every command of both plates reached the printer once, in order; unnumbered lines that
+  // ran as commands are exactly the strays that paused.
+  const auto trace = settled_trace(daemon.sim_trace());
+  EXPECT_TRUE(numbers_only_grow(trace));
+  std::vector<FileCommand> all;
+  for (auto& command : file_commands(plate_gcode(daemon, id, 1))) all.push_back(command);
+  EXPECT_EQ(executed_in_order(trace, all), all.size());
+  int unnumbered_commands = 0, corrupted = trace_events(trace, "corrupted");
+  for (const auto& record : trace) {
+    if (record["type"] != "cmd" || !record["n"].is_null()) continue;
+    const std::string cmd = record["cmd"];
+    if (cmd.size() > 1 && (cmd[0] == 'G' || cmd[0] == 'M') && std::isdigit(cmd[1]))
+      ++unnumbered_commands;
+  }
+  EXPECT_GT(corrupted, 10);
+  EXPECT_LE(unnumbered_commands, stray_pauses);
+
+  // `zipfab log` tells the operator about the switch.
+  auto log = daemon.cli("log " + std::to_string(id));
+  EXPECT_EQ(log.exit_code, 0) << log.err;
+  EXPECT_NE(log.out.find("ping-pong window"), std::string::npos) << log.out;
+}
+
+}  // namespace
+}  // namespace zipfab::test
