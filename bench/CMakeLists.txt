@@ -14,3 +14,8 @@ endforeach()
 if(TARGET bench_daemon)
   target_link_libraries(bench_daemon PRIVATE zipfab_daemon zipfab_printer_sim)
 endif()
+
+# bench/stream's noise tables run the simulated printer inside the bench process.
+if(TARGET bench_stream)
+  target_link_libraries(bench_stream PRIVATE zipfab_printer_sim)
+endif()

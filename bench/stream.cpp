@@ -1,9 +1,12 @@
 // bench/stream: streams the same short-segment G-code through `zipfab stream` (credit window and
 // ping-pong) and through Printrun's printcore against the same zipfab-sim, at 115200 and 250000
-// baud, and prints lines per second, the fraction of the link's byte capacity used, receive
-// buffer overflows and the ratio zipfab/printcore. Run by hand; never part of ctest.
+// baud, with and without a 4 ms reply latency, and prints lines per second, the fraction of the
+// link's byte capacity used, receive buffer overflows and the ratio zipfab/printcore. Then the
+// noise tables (bench/stream_noise.hpp): credit, ping-pong and auto at 0 %, 0.1 % and 2 % line
+// noise, and auto over many seeds at 2 % and 0.01 %. Run by hand; never part of ctest.
 //
-//   build/bench/stream [--lines N] [--keep DIR]
+//   build/bench/stream [--lines N] [--keep DIR] [--seeds N] [--noise-moves N]
+//                      [--parallel N] [--only throughput|noise]
 #include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -20,6 +23,8 @@
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "bench/stream_noise.hpp"
 
 namespace fs = std::filesystem;
 
@@ -84,8 +89,8 @@ struct Result {
 };
 
 // Runs one host against a fresh simulator and reads the simulator's trace.
-Result run_host(const std::string& host, long baud, bool advanced_ok, const fs::path& gcode,
-                const fs::path& dir) {
+Result run_host(const std::string& host, long baud, int latency_ms, bool advanced_ok,
+                const fs::path& gcode, const fs::path& dir) {
   fs::create_directories(dir);
   auto link = dir / "printer.pty";
   auto trace = dir / "trace.jsonl";
@@ -96,7 +101,9 @@ Result run_host(const std::string& host, long baud, bool advanced_ok, const fs::
                                        "--trace",
                                        trace.string(),
                                        "--baud",
-                                       std::to_string(baud)};
+                                       std::to_string(baud),
+                                       "--reply-latency-ms",
+                                       std::to_string(latency_ms)};
   if (advanced_ok) sim_argv.push_back("--advanced-ok");
   pid_t sim = spawn(sim_argv, dir / "sim.out", dir / "sim.err");
   for (int i = 0; i < 500 && !fs::exists(link); ++i) {
@@ -166,30 +173,19 @@ Result run_host(const std::string& host, long baud, bool advanced_ok, const fs::
   return result;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  int lines = 8000;
-  fs::path dir = fs::temp_directory_path() / "zipfab-bench-stream";
-  for (int i = 1; i + 1 < argc; i += 2) {
-    std::string key = argv[i];
-    if (key == "--lines") lines = std::atoi(argv[i + 1]);
-    if (key == "--keep") dir = argv[i + 1];
-  }
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+void throughput_table(int lines, const fs::path& dir) {
   auto gcode = dir / "segments.gcode";
   auto size = write_gcode(gcode, lines);
   std::cout << fmt::format("bench/stream: {} short segments ({} bytes) through zipfab-sim\n\n",
                            lines, size);
-  std::cout << fmt::format("{:>7} {:<14} {:>9} {:>9} {:>10} {:>9} {:>9}\n", "baud", "host",
-                           "lines/s", "time s", "link used", "overflow", "resends");
-  for (long baud : {115200L, 250000L}) {
+  std::cout << fmt::format("{:>7} {:>7} {:<14} {:>9} {:>9} {:>10} {:>9} {:>9}\n", "baud", "latency",
+                           "host", "lines/s", "time s", "link used", "overflow", "resends");
+  for (auto [baud, latency_ms] : {std::pair{115200L, 0}, {115200L, 4}, {250000L, 0}}) {
     std::optional<double> printcore_rate;
-    std::vector<std::pair<std::string, Result>> rows;
     for (std::string host : {"printcore", "zipfab-ping", "zipfab-credit"}) {
       bool advanced = host == "zipfab-credit";
-      auto result = run_host(host, baud, advanced, gcode, dir / fmt::format("{}-{}", host, baud));
+      auto result = run_host(host, baud, latency_ms, advanced, gcode,
+                             dir / fmt::format("{}-{}-{}", host, baud, latency_ms));
       double rate = result.seconds > 0 ? result.lines / result.seconds : 0;
       double capacity = baud / 10.0;  // 8N1: 10 bits per byte
       double used = result.seconds > 0 ? result.bytes / result.seconds / capacity : 0;
@@ -197,14 +193,109 @@ int main(int argc, char** argv) {
       std::string ratio = printcore_rate && host != "printcore"
                               ? fmt::format("  zipfab/printcore {:.2f}", rate / *printcore_rate)
                               : "";
-      std::cout << fmt::format("{:>7} {:<14} {:>9.0f} {:>9.2f} {:>9.1f}% {:>9} {:>9}{}{}\n", baud,
-                               host, rate, result.seconds, used * 100, result.overflows,
-                               result.resends, ratio, result.ok ? "" : "  FAILED: " + result.note);
+      std::cout << fmt::format(
+          "{:>7} {:>5} ms {:<14} {:>9.0f} {:>9.2f} {:>9.1f}% {:>9} {:>9}{}{}\n", baud, latency_ms,
+          host, rate, result.seconds, used * 100, result.overflows, result.resends, ratio,
+          result.ok ? "" : "  FAILED: " + result.note);
       std::cout.flush();
     }
   }
   std::cout << "\nlink used: bytes that reached the firmware / (baud / 10) over the time from the "
-               "first to the last executed command. Goal: >= 90 % with the credit window, 0 "
+               "first to the last executed command. Goal: >= 95 % with the credit window, 0 "
                "overflows.\n";
+}
+
+std::string noise_row(const std::string& window, double noise, std::uint64_t seed,
+                      const zipfab::bench::NoiseFigures& f) {
+  double credit =
+      f.lines_sent ? 100.0 * static_cast<double>(f.lines_credit) / static_cast<double>(f.lines_sent)
+                   : 0;
+  return fmt::format(
+      "{:<9} {:>6.2f}% {:>5} {:>7} {:>6} {:>8} {:>6}/{:<6} {:>8} {:>5}/{:<5} {:>6} "
+      "{:>7.1f}% {:>7.1f}{}",
+      window, noise * 100, seed, f.resend_requests, f.tails, f.tail_commands, f.moves_twice_first,
+      f.moves_twice_later, f.in_order ? "yes" : "NO", f.strays_seen, f.strays_sent, f.stray_pauses,
+      credit, f.seconds, f.done ? "" : "  NOT DONE: " + f.message);
+}
+
+const char* kNoiseHeader =
+    "window     noise  seed resends  tails commands  twice: 1st/later in order strays "
+    "seen/sent pauses  credit  time s";
+
+void noise_tables(int seeds, int moves, std::size_t parallel, const fs::path& dir) {
+  using zipfab::bench::NoiseCase;
+  using zipfab::printer::WindowMode;
+  std::cout << "\nNoise: Marlin 2 rule (unnumbered lines run unchecked), 115200 baud paced, 4 ms "
+               "reply latency, a 1-3 ms main loop, 0.2 % lost oks, moves of 10 ms; the operator "
+               "resumes every stray pause.\n";
+  std::cout << "tails: lines the firmware ran without a number; commands: of them G/M/T; twice: "
+               "extruding moves run a second time (out of order), cut by the first error's flush "
+               "or a later one; strays: acknowledgements the host reported / oks the firmware "
+               "sent for them.\n\n";
+  std::vector<NoiseCase> cases;
+  std::vector<std::string> names;
+  for (auto [name, window] : {std::pair{"credit", WindowMode::credit},
+                              {"ping-pong", WindowMode::ping_pong},
+                              {"auto", WindowMode::automatic}}) {
+    for (double noise : {0.0, 0.001, 0.02}) {
+      for (std::uint64_t seed : {7, 8}) {
+        cases.push_back({window, noise, 0.002, seed, 4000});
+        names.push_back(name);
+      }
+    }
+  }
+  auto figures = zipfab::bench::run_noise_cases(cases, dir / "table", parallel);
+  std::cout << "4,000 extruding moves per run\n" << kNoiseHeader << "\n";
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    std::cout << noise_row(names[i], cases[i].corrupt_rate, cases[i].seed, figures[i]) << "\n";
+  for (double noise : {0.02, 0.0001}) {
+    std::vector<NoiseCase> many;
+    for (int seed = 1; seed <= seeds; ++seed)
+      many.push_back(
+          {WindowMode::automatic, noise, 0.002, static_cast<std::uint64_t>(seed), moves});
+    auto results =
+        zipfab::bench::run_noise_cases(many, dir / fmt::format("auto-{}", noise), parallel);
+    std::cout << fmt::format("\nauto, {} % noise, {} extruding moves per run\n", noise * 100, moves)
+              << kNoiseHeader << "\n";
+    std::size_t later = 0, lost = 0, sent = 0, credit = 0;
+    bool all = true;
+    for (std::size_t i = 0; i < many.size(); ++i) {
+      const auto& f = results[i];
+      std::cout << noise_row("auto", noise, many[i].seed, f) << "\n";
+      later += f.moves_twice_later;
+      lost += f.strays_sent - std::min(f.strays_sent, f.strays_seen);
+      sent += f.lines_sent;
+      credit += f.lines_credit;
+      all = all && f.in_order && f.done;
+    }
+    std::cout << fmt::format(
+        "  all done and in order: {}; moves twice after a first error's flush: {}; strays "
+        "missed: {}; lines sent in credit: {:.1f} %\n",
+        all ? "yes" : "NO", later, lost, sent ? 100.0 * credit / sent : 0.0);
+    std::cout.flush();
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int lines = 8000, seeds = 10, noise_moves = 20000;
+  std::size_t parallel = 5;
+  std::string only;
+  fs::path dir = fs::temp_directory_path() / "zipfab-bench-stream";
+  for (int i = 1; i + 1 < argc; i += 2) {
+    std::string key = argv[i];
+    if (key == "--lines") lines = std::atoi(argv[i + 1]);
+    if (key == "--keep") dir = argv[i + 1];
+    if (key == "--seeds") seeds = std::atoi(argv[i + 1]);
+    if (key == "--noise-moves") noise_moves = std::atoi(argv[i + 1]);
+    if (key == "--parallel")
+      parallel = static_cast<std::size_t>(std::max(1, std::atoi(argv[i + 1])));
+    if (key == "--only") only = argv[i + 1];
+  }
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  if (only != "noise") throughput_table(lines, dir);
+  if (only != "throughput") noise_tables(seeds, noise_moves, parallel, dir);
   return 0;
 }
