@@ -254,8 +254,8 @@ class Parser {
         check_keys(node, prefix,
                    {"time_scale", "heat_time_scale", "advanced_ok", "corrupt_rate", "drop_ok_rate",
                     "reply_latency_ms", "serial_poll_ms", "line_rules", "seed", "baud", "program",
-                    "stall_at_line", "stall_s", "stepper_timeout_s", "idle_timeout_s",
-                    "idle_timeout_style", "inactivity_shutdown_s"});
+                    "stall_at_line", "stall_s", "stray_tail_at_line", "stepper_timeout_s",
+                    "idle_timeout_s", "idle_timeout_style", "inactivity_shutdown_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     if (keys.contains("time_scale"))
       sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
@@ -300,6 +300,9 @@ class Parser {
       sim.stall_at_line =
           static_cast<std::int64_t>(count_value(keys["stall_at_line"], key("stall_at_line")));
     if (keys.contains("stall_s")) sim.stall_s = non_negative(keys["stall_s"], key("stall_s"));
+    if (keys.contains("stray_tail_at_line"))
+      sim.stray_tail_at_line = static_cast<std::int64_t>(
+          count_value(keys["stray_tail_at_line"], key("stray_tail_at_line")));
     for (auto [name, field] : {std::pair{"stepper_timeout_s", &sim.stepper_timeout_s},
                                std::pair{"idle_timeout_s", &sim.idle_timeout_s},
                                std::pair{"inactivity_shutdown_s", &sim.inactivity_shutdown_s}}) {

@@ -112,6 +112,10 @@ std::filesystem::path SimProcess::ensure_running() {
     args.push_back(flag);
     args.push_back(fmt::format("{}", value));
   }
+  if (config_.stray_tail_at_line >= 0) {
+    args.push_back("--stray-tail-at-line");
+    args.push_back(fmt::format("{}", config_.stray_tail_at_line));
+  }
   args.push_back("--line-rules");
   args.push_back(config_.line_rules);
   for (auto [flag, seconds] :

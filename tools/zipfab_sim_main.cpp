@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
   o.record_in_memory = false;
   CLI::App app{"zipfab-sim: a Marlin-like printer on a pseudo terminal, with fault injection"};
   bool no_ep = false, no_banner = false, no_prompts = false, no_actions = false;
-  std::int64_t reset_at = -1, disconnect_at = -1, stall_at = -1, plain_oks_from = -1;
+  std::int64_t reset_at = -1, disconnect_at = -1, stall_at = -1, plain_oks_from = -1,
+               stray_tail_at = -1;
   double runaway_at = -1;
   app.add_option("--link", o.link_path, "Make a symlink PATH to the pty's slave end");
   app.add_option("--trace", o.trace_path, "Write every executed command as JSON lines to FILE");
@@ -83,6 +84,8 @@ int main(int argc, char** argv) {
   app.add_option("--disconnect-at-line", disconnect_at, "Close the pty at line N");
   app.add_option("--stall-at-line", stall_at, "Stop answering at line N ...");
   app.add_option("--stall-s", o.stall_s, "... for S seconds")->capture_default_str();
+  app.add_option("--stray-tail-at-line", stray_tail_at,
+                 "When line N arrives, first run its command unnumbered (a flushed line's tail)");
   app.add_flag("--m105-separate-ok", o.m105_separate_ok,
                "M105's report on a line of its own, then a plain ok (Repetier's layout)");
   app.add_option("--plain-oks-from-line", plain_oks_from,
@@ -117,6 +120,7 @@ int main(int argc, char** argv) {
   if (stall_at >= 0) o.stall_at_line = stall_at;
   if (runaway_at >= 0) o.thermal_runaway_at_s = runaway_at;
   if (plain_oks_from >= 0) o.plain_oks_from_line = plain_oks_from;
+  if (stray_tail_at >= 0) o.stray_tail_at_line = stray_tail_at;
 
   try {
     zipfab::printer::sim::SimPrinter sim(o);

@@ -337,6 +337,15 @@ void SimFirmware::handle_line(std::string line, double now_s) {
       stall_done_ = true;
       stall_after = true;
     }
+    if (opt_.stray_tail_at_line && !stray_done_ && gcode_n == *opt_.stray_tail_at_line) {
+      // What a flush that cut this line right after "N<n> " leaves: its command and checksum,
+      // unnumbered, ahead of the line itself (re-sent and accepted).
+      stray_done_ = true;
+      if (const auto space = command.find(' '); space != std::string::npos) {
+        event("stray_tail", gcode_n, 0, now_s);
+        handle_line(command.substr(space + 1), now_s);
+      }
+    }
   } else {
     if (opt_.refuse_unnumbered_checksum && command.find('*') != std::string::npos) {
       ++stats_.other_line_errors;  // Marlin 1.x: a checksum needs a line number

@@ -139,7 +139,7 @@ class SimFirmware {
   bool halted_ = false;
   bool disconnect_ = false;
   bool runaway_done_ = false;
-  bool reset_done_ = false, disconnect_done_ = false, stall_done_ = false;
+  bool reset_done_ = false, disconnect_done_ = false, stall_done_ = false, stray_done_ = false;
   std::optional<double> stall_until_s_;
 
   std::int64_t executed_ = 0;

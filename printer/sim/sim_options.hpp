@@ -58,7 +58,10 @@ struct SimOptions {
   std::optional<std::int64_t> disconnect_at_line;  // --disconnect-at-line N: close the pty
   std::optional<std::int64_t> stall_at_line;       // --stall-at-line N ...
   double stall_s = 5.0;                            // ... --stall-s S: answer nothing for S real s
-  std::optional<double> thermal_runaway_at_s;      // --thermal-runaway-at-s T: real s after start
+  // --stray-tail-at-line N: when line N arrives, first run its command unnumbered, as the tail
+  // of a line a flush cut right after "N<n> " would run (the hazard, on cue)
+  std::optional<std::int64_t> stray_tail_at_line;
+  std::optional<double> thermal_runaway_at_s;  // --thermal-runaway-at-s T: real s after start
   // --plain-oks-from-line N: from line N on, oks lose "N P B" although ADVANCED_OK was offered
   // (a firmware that stops naming its lines).
   std::optional<std::int64_t> plain_oks_from_line;

@@ -121,5 +121,65 @@ TEST(NoisyLineEndToEnd, ADesignPrintsThroughTheNoiseWithEveryCommandOnceInOrder)
   EXPECT_NE(log.out.find("ping-pong window"), std::string::npos) << log.out;
 }
 
+TEST(NoisyLineEndToEnd, AStrayCommandPausesTheJobAndTheOperatorSeesIt) {
+  // The hazard on cue: line 200's command runs once unnumbered before line 200.
+  DaemonFixture daemon("stray-command",
+                       "  - name: sim1\n"
+                       "    port: sim\n"
+                       "    profile: " +
+                           kSmallBed +
+                           "\n"
+                           "    material: pla\n"
+                           "    window: auto\n"
+                           "    sim: {time_scale: 0, heat_time_scale: 0, advanced_ok: true,\n"
+                           "          stray_tail_at_line: 200}\n");
+  daemon.start();
+  const long long id = submit(daemon, kShortBar + " --printer sim1");
+  auto job = daemon.wait_status(id, "paused");
+  EXPECT_EQ(job["pause_reason"], "stray-command");
+  EXPECT_EQ(job["confirm"], "resume");
+  EXPECT_EQ(job["link"]["stray_acks"], 1);
+  EXPECT_EQ(job["link"]["stray_commands"], 1);
+  // `zipfab status` says what happened and what to do.
+  auto status = daemon.cli("status");
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("1 stray acknowledgement (1 ran a command)"), std::string::npos)
+      << status.out;
+  EXPECT_NE(status.out.find("ping-pong window"), std::string::npos) << status.out;
+  EXPECT_NE(status.out.find("look at the part"), std::string::npos) << status.out;
+  // The mesh is not what it waits for.
+  try {
+    daemon.call("job.resume", {{"job", id}, {"confirm", "mesh-placed"}});
+    ADD_FAILURE() << "mesh-placed accepted for a stray-command pause";
+  } catch (const daemon::RpcError& error) {
+    EXPECT_EQ(error.code(), daemon::rpc_code::wrong_state);
+  }
+  ASSERT_EQ(daemon.cli("resume " + std::to_string(id) + " --yes").exit_code, 0);
+  job = daemon.wait_status(id, "paused");
+  EXPECT_EQ(job["pause_reason"], "mesh");
+  ASSERT_EQ(daemon.cli("resume " + std::to_string(id) + " --yes").exit_code, 0);
+  daemon.wait_status(id, "done");
+
+  const auto events = daemon.events(id);
+  std::vector<std::string> expected = {"submitted",     "preparing",  "prepared", "started",
+                                       "stray-command", "window",     "paused",   "confirmed",
+                                       "resumed",       "window",     "paused",   "confirmed",
+                                       "resumed",       "plate-done", "done"};
+  EXPECT_EQ(milestones(events), expected);
+  for (const auto& event : events) {
+    if (event["event"] != "stray-command") continue;
+    EXPECT_EQ(event["ran_command"], true);
+    EXPECT_EQ(event["pausing"], true);
+    EXPECT_FALSE(event["lines_in_flight"].empty());
+  }
+  // The count is the journal's: it stays with the finished job.
+  EXPECT_EQ(daemon.call("job.get", {{"job", id}})["link"]["stray_acks"], 1);
+  const auto trace = settled_trace(daemon.sim_trace());
+  EXPECT_TRUE(numbers_only_grow(trace));
+  const auto commands = file_commands(plate_gcode(daemon, id, 1));
+  EXPECT_EQ(executed_in_order(trace, commands), commands.size());
+  EXPECT_EQ(trace_events(trace, "stray_tail"), 1);
+}
+
 }  // namespace
 }  // namespace zipfab::test

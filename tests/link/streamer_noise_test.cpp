@@ -101,17 +101,23 @@ Unnumbered unnumbered_of(const SimRun& run) {
   return u;
 }
 
-// Every file command ran once, in order, with strictly increasing line numbers.
-void expect_every_command_once_in_order(const NoiseRun& r) {
-  auto executed = numbered_file_commands(r.run.trace);
-  ASSERT_EQ(executed.size(), r.gcode.commands.size());
+// Every file command ran once, in order: the numbered commands hold the file's in order (with
+// the park and resume sequences of pauses between them), and no number ran twice.
+void expect_every_command_once_in_order(const TestGcode& gcode, const SimRun& run) {
+  auto executed = numbered_file_commands(run.trace);
+  std::size_t next = 0;
   for (std::size_t i = 0; i < executed.size(); ++i) {
-    ASSERT_EQ(executed[i].command, r.gcode.commands[i].text) << "command " << i;
+    if (next < gcode.commands.size() && executed[i].command == gcode.commands[next].text) ++next;
     if (i > 0) {
-      ASSERT_LT(*executed[i - 1].line_number, *executed[i].line_number);
+      ASSERT_LT(*executed[i - 1].line_number, *executed[i].line_number) << executed[i].command;
     }
   }
-  EXPECT_EQ(r.run.job.commands_acked, r.gcode.commands.size());
+  EXPECT_EQ(next, gcode.commands.size());
+  EXPECT_EQ(run.job.commands_acked, gcode.commands.size());
+}
+
+void expect_every_command_once_in_order(const NoiseRun& r) {
+  expect_every_command_once_in_order(r.gcode, r.run);
 }
 
 // Every ok of an unnumbered line that reached the host was reported, and the ones that ran a
@@ -218,6 +224,95 @@ TEST(StreamerNoise, RareNoiseKeepsMostLinesInCredit) {
   }
   EXPECT_GT(r.run.job.lines_sent_credit * 2, r.run.job.lines_sent)
       << r.run.job.lines_sent_credit << " of " << r.run.job.lines_sent;
+}
+
+struct StrayRun {
+  TestGcode gcode;
+  SimRun run;
+  RecordingObserver observer;
+};
+
+// The hazard on cue: line 600's command runs once unnumbered (a flushed line's tail), then again
+// as line 600.
+void stray_on_cue(StrayRun& r, const std::string& name, StrayPolicy policy, bool marlin1) {
+  GcodeShape shape;
+  shape.commands = 3000;
+  r.gcode = make_gcode(test_dir("stray-" + name) / "part.gcode", shape);
+  printer::sim::SimOptions sim;
+  sim.advanced_ok = true;
+  sim.baud = 0;
+  sim.stray_tail_at_line = 600;
+  sim.refuse_unnumbered_checksum = marlin1;
+  auto settings = profiles::Settings::defaults();
+  auto options = fast_options(settings);
+  options.stray_command = policy;
+  std::atomic<printer::Streamer*> active{nullptr};
+  r.observer.on_pause = [&](const printer::PauseEvent&) {
+    while (!active.load()) std::this_thread::yield();
+    active.load()->resume();
+  };
+  r.run = stream_to_sim(sim, settings, options, r.gcode, &r.observer,
+                        [&](printer::Streamer& streamer) { active = &streamer; });
+}
+
+TEST(StreamerNoise, AStrayThatRanACommandParksThePrintUntilTheOperatorResumes) {
+  StrayRun r;
+  stray_on_cue(r, "pause", StrayPolicy::pause, false);
+  EXPECT_EQ(r.run.job.state, JobState::done) << r.run.job.message;
+  const auto strays = r.observer.strays();
+  ASSERT_EQ(strays.size(), 1u);
+  EXPECT_TRUE(strays[0].ran_command);
+  EXPECT_TRUE(strays[0].pausing);
+  EXPECT_EQ(strays[0].count, 1u);
+  EXPECT_TRUE(strays[0].firmware_said.empty());
+  EXPECT_EQ(strays[0].ok.rfind("ok P", 0), 0u) << strays[0].ok;
+  EXPECT_FALSE(strays[0].lines_in_flight.empty());
+  EXPECT_NE(strays[0].message.find("pausing"), std::string::npos) << strays[0].message;
+  EXPECT_EQ(r.run.job.stray_acks, 1u);
+  EXPECT_EQ(r.run.job.stray_commands, 1u);
+  // One pause, for the stray, parked at the position the file had reached.
+  const auto pauses = r.observer.pauses();
+  ASSERT_EQ(pauses.size(), 1u);
+  EXPECT_EQ(pauses[0].reason, PauseReason::stray_command);
+  EXPECT_EQ(pauses[0].message, "Stray move: check part");
+  // Ping-pong from the stray, credit again 1,000 clean lines later.
+  const auto windows = r.observer.windows();
+  ASSERT_EQ(windows.size(), 2u);
+  EXPECT_FALSE(windows[0].credit);
+  EXPECT_NE(windows[0].reason.find("stray"), std::string::npos) << windows[0].reason;
+  EXPECT_TRUE(windows[1].credit);
+  // The file ran once, in order, by number; the tail was line 600's command, unnumbered.
+  expect_every_command_once_in_order(r.gcode, r.run);
+  std::vector<std::string> tails;
+  for (const auto& entry : r.run.trace)
+    if (!entry.line_number) tails.push_back(entry.command);
+  ASSERT_EQ(tails.size(), 1u);
+  bool from_600 = false;
+  for (const auto& entry : r.run.trace)
+    if (entry.line_number == 600) from_600 = entry.command == tails[0];
+  EXPECT_TRUE(from_600) << tails[0];
+}
+
+TEST(StreamerNoise, WarnReportsTheStrayAndPrintsOn) {
+  StrayRun r;
+  stray_on_cue(r, "warn", StrayPolicy::warn, false);
+  EXPECT_EQ(r.run.job.state, JobState::done) << r.run.job.message;
+  ASSERT_EQ(r.observer.strays().size(), 1u);
+  EXPECT_FALSE(r.observer.strays()[0].pausing);
+  EXPECT_TRUE(r.observer.pauses().empty());
+  EXPECT_EQ(r.run.job.stray_commands, 1u);
+}
+
+TEST(StreamerNoise, Marlin1RefusesTheTailAndNothingRunsTwice) {
+  StrayRun r;
+  stray_on_cue(r, "marlin1", StrayPolicy::pause, true);
+  EXPECT_EQ(r.run.job.state, JobState::done) << r.run.job.message;
+  EXPECT_TRUE(r.observer.strays().empty());
+  EXPECT_TRUE(r.observer.pauses().empty());
+  EXPECT_EQ(r.run.stats.other_line_errors, 1);  // "No Line Number with checksum"
+  EXPECT_GE(r.run.job.resend_requests, 1u);
+  for (const auto& entry : r.run.trace) EXPECT_TRUE(entry.line_number) << entry.command;
+  expect_every_command_once_in_order(r.gcode, r.run);
 }
 
 }  // namespace
