@@ -20,9 +20,9 @@ struct SimConfig {
   double serial_poll_ms = 0;    // the firmware reads its RX ring once per main loop this long
   std::string line_rules = "marlin2";  // marlin2: unnumbered lines run unchecked; marlin1: refused
   std::uint64_t seed = 1;
-  long baud = 0;                    // 0: no byte delay
-  std::int64_t stall_at_line = -1;  // >= 0: stop answering when this line arrives ...
-  double stall_s = 5;               // ... for this long (a printer that does not respond)
+  long baud = 0;                         // 0: no byte delay
+  std::int64_t stall_at_line = -1;       // >= 0: stop answering when this line arrives ...
+  double stall_s = 5;                    // ... for this long (a printer that does not respond)
   std::int64_t stray_tail_at_line = -1;  // >= 0: run this line's command unnumbered first
   // The simulated firmware's own idle timers, in simulated seconds (0: off): zipfab-sim's
   // --stepper-timeout-s, --idle-timeout-s with --idle-timeout-style, --inactivity-shutdown-s.
