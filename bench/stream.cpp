@@ -6,7 +6,7 @@
 // noise, and auto over many seeds at 2 % and 0.01 %. Run by hand; never part of ctest.
 //
 //   build/bench/stream [--lines N] [--keep DIR] [--seeds N] [--noise-moves N]
-//                      [--parallel N] [--only throughput|noise]
+//                      [--parallel N] [--time-scale S] [--only throughput|noise]
 #include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -222,12 +222,15 @@ const char* kNoiseHeader =
     "window     noise  seed resends  tails commands  twice: 1st/later in order strays "
     "seen/sent pauses  credit  time s";
 
-void noise_tables(int seeds, int moves, std::size_t parallel, const fs::path& dir) {
+void noise_tables(int seeds, int moves, std::size_t parallel, double time_scale,
+                  const fs::path& dir) {
   using zipfab::bench::NoiseCase;
   using zipfab::printer::WindowMode;
-  std::cout << "\nNoise: Marlin 2 rule (unnumbered lines run unchecked), 115200 baud paced, 4 ms "
-               "reply latency, a 1-3 ms main loop, 0.2 % lost oks, moves of 10 ms; the operator "
-               "resumes every stray pause.\n";
+  std::cout << fmt::format(
+      "\nNoise: Marlin 2 rule (unnumbered lines run unchecked), 115200 baud paced, 4 ms reply "
+      "latency, a 1-3 ms main loop, 0.2 % lost oks, moves of {:.1f} ms (--time-scale {}); the "
+      "operator resumes every stray pause.\n",
+      200 * time_scale, time_scale);
   std::cout << "tails: lines the firmware ran without a number; commands: of them G/M/T; twice: "
                "extruding moves run a second time (out of order), cut by the first error's flush "
                "or a later one; strays: acknowledgements the host reported / oks the firmware "
@@ -239,7 +242,7 @@ void noise_tables(int seeds, int moves, std::size_t parallel, const fs::path& di
                               {"auto", WindowMode::automatic}}) {
     for (double noise : {0.0, 0.001, 0.02}) {
       for (std::uint64_t seed : {7, 8}) {
-        cases.push_back({window, noise, 0.002, seed, 4000});
+        cases.push_back({window, noise, 0.002, seed, 4000, time_scale});
         names.push_back(name);
       }
     }
@@ -251,8 +254,8 @@ void noise_tables(int seeds, int moves, std::size_t parallel, const fs::path& di
   for (double noise : {0.02, 0.0001}) {
     std::vector<NoiseCase> many;
     for (int seed = 1; seed <= seeds; ++seed)
-      many.push_back(
-          {WindowMode::automatic, noise, 0.002, static_cast<std::uint64_t>(seed), moves});
+      many.push_back({WindowMode::automatic, noise, 0.002, static_cast<std::uint64_t>(seed), moves,
+                      time_scale});
     auto results =
         zipfab::bench::run_noise_cases(many, dir / fmt::format("auto-{}", noise), parallel);
     std::cout << fmt::format("\nauto, {} % noise, {} extruding moves per run\n", noise * 100, moves)
@@ -281,6 +284,7 @@ void noise_tables(int seeds, int moves, std::size_t parallel, const fs::path& di
 int main(int argc, char** argv) {
   int lines = 8000, seeds = 10, noise_moves = 20000;
   std::size_t parallel = 5;
+  double time_scale = 0;
   std::string only;
   fs::path dir = fs::temp_directory_path() / "zipfab-bench-stream";
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -292,10 +296,11 @@ int main(int argc, char** argv) {
     if (key == "--parallel")
       parallel = static_cast<std::size_t>(std::max(1, std::atoi(argv[i + 1])));
     if (key == "--only") only = argv[i + 1];
+    if (key == "--time-scale") time_scale = std::atof(argv[i + 1]);
   }
   fs::remove_all(dir);
   fs::create_directories(dir);
   if (only != "noise") throughput_table(lines, dir);
-  if (only != "throughput") noise_tables(seeds, noise_moves, parallel, dir);
+  if (only != "throughput") noise_tables(seeds, noise_moves, parallel, time_scale, dir);
   return 0;
 }

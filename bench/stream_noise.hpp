@@ -31,6 +31,7 @@ struct NoiseCase {
   double drop_ok_rate = 0.002;
   std::uint64_t seed = 7;
   int moves = 4000;
+  double time_scale = 0;  // 0: instant moves, the link is the limit; 0.05: 10 ms each
 };
 
 struct NoiseFigures {
@@ -61,8 +62,7 @@ class NoiseObserver : public printer::StreamerObserver {
   void on_stray(const printer::StrayCommand&) override { ++strays; }
 };
 
-// 1 mm segments at 5 mm/s; the simulator runs them 20 times faster (10 ms each), which is
-// still longer than the host needs to send one: the planner and the queue fill.
+// 1 mm segments at 5 mm/s (200 ms each on a printer; the simulator's time scale shortens them).
 inline std::vector<std::string> noise_gcode(const std::filesystem::path& path, int moves) {
   std::vector<std::string> commands = {"G90", "M82", "G92 E0", "G1 Z0.3 F600"};
   std::ofstream out(path);
@@ -102,7 +102,7 @@ inline NoiseFigures run_noise_case(const NoiseCase& c, const std::filesystem::pa
   o.baud = 115200;
   o.reply_latency_s = 0.004;
   o.serial_poll_s = 0.002;
-  o.time_scale = 0.05;
+  o.time_scale = c.time_scale;
   o.corrupt_rate = c.corrupt_rate;
   o.drop_ok_rate = c.drop_ok_rate;
   o.seed = c.seed;
@@ -145,13 +145,17 @@ inline NoiseFigures run_noise_case(const NoiseCase& c, const std::filesystem::pa
     if (event.event == "corrupted") errors.push_back(event.t_s);
     if (event.event == "dropped_ok" && !event.line) ++dropped_unnumbered;
   }
-  std::size_t k = 0;  // file commands executed by number so far
+  // In order: the numbered commands hold the file's in order (pauses add their park and resume
+  // sequences between them) and no number ran twice.
+  std::size_t k = 0;  // file commands found so far
+  std::int64_t last_n = -1;
   f.in_order = true;
   for (const auto& entry : trace) {
     if (entry.line_number) {
       if (is_host_own(entry.command)) continue;
-      if (k >= commands.size() || entry.command != commands[k]) f.in_order = false;
-      ++k;
+      if (*entry.line_number <= last_n) f.in_order = false;
+      last_n = *entry.line_number;
+      if (k < commands.size() && entry.command == commands[k]) ++k;
       continue;
     }
     ++f.tails;
