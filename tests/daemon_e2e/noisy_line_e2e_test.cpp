@@ -16,18 +16,11 @@ using nlohmann::json;
 const std::string kShortBar = source_path("tests/daemon_e2e/data/short-bar.yaml").string();
 const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
 
-std::string noisy_printer() {
-  return "  - name: sim1\n"
-         "    port: sim\n"
-         "    profile: " +
-         kSmallBed +
-         "\n"
-         "    material: pla\n"
-         "    window: auto\n"
-         "    reply_timeout_s: 0.5\n"
-         "    sim: {time_scale: 0.05, heat_time_scale: 0, advanced_ok: true, baud: 115200,\n"
-         "          corrupt_rate: 0.02, drop_ok_rate: 0.002, reply_latency_ms: 4,\n"
-         "          serial_poll_ms: 2, seed: 11}\n";
+// A simulated small-bed printer with window auto; `sim` is the simulator's options.
+std::string auto_window_printer(const std::string& sim) {
+  return "  - name: sim1\n    port: sim\n    profile: " + kSmallBed +
+         "\n    material: pla\n    window: auto\n    reply_timeout_s: 0.5\n    sim: {" + sim +
+         "}\n";
 }
 
 // Numbered commands ran once each: their line numbers only grow (one boot).
@@ -48,7 +41,10 @@ bool numbers_only_grow(const std::vector<json>& trace) {
 }
 
 TEST(NoisyLineEndToEnd, ADesignPrintsThroughTheNoiseWithEveryCommandOnceInOrder) {
-  DaemonFixture daemon("noisy-line", noisy_printer());
+  DaemonFixture daemon(
+      "noisy-line", auto_window_printer("time_scale: 0.05, heat_time_scale: 0, advanced_ok: "
+                                        "true, baud: 115200, corrupt_rate: 0.02, drop_ok_rate: "
+                                        "0.002, reply_latency_ms: 4, serial_poll_ms: 2, seed: 11"));
   daemon.start();
   const long long id = submit(daemon, kShortBar + " --printer sim1");
   // The operator: confirms the mesh, the bed, and looks at the part after a stray.
@@ -123,16 +119,9 @@ TEST(NoisyLineEndToEnd, ADesignPrintsThroughTheNoiseWithEveryCommandOnceInOrder)
 
 TEST(NoisyLineEndToEnd, AStrayCommandPausesTheJobAndTheOperatorSeesIt) {
   // The hazard on cue: line 200's command runs once unnumbered before line 200.
-  DaemonFixture daemon("stray-command",
-                       "  - name: sim1\n"
-                       "    port: sim\n"
-                       "    profile: " +
-                           kSmallBed +
-                           "\n"
-                           "    material: pla\n"
-                           "    window: auto\n"
-                           "    sim: {time_scale: 0, heat_time_scale: 0, advanced_ok: true,\n"
-                           "          stray_tail_at_line: 200}\n");
+  DaemonFixture daemon("stray-command", auto_window_printer("time_scale: 0, heat_time_scale: 0, "
+                                                            "advanced_ok: true, "
+                                                            "stray_tail_at_line: 200"));
   daemon.start();
   const long long id = submit(daemon, kShortBar + " --printer sim1");
   auto job = daemon.wait_status(id, "paused");
