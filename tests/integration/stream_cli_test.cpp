@@ -45,9 +45,10 @@ struct MeshCase {
 
 class StreamCliMesh : public ::testing::TestWithParam<MeshCase> {};
 
-// Ping-pong over a paced 250000 baud link, and the credit window over an unpaced one (see
-// docs/protocol.md, "Flushes and tails", for why faults and a paced credit window do not mix
-// in the simulator yet).
+// Ping-pong over a paced 250000 baud link, and an ADVANCED_OK firmware over an unpaced one
+// (the auto window starts in credit and falls back at the first error). The paced fault tests
+// of the credit window, with the tails a flush leaves (docs/protocol.md, section 3, "Noise"),
+// are tests/link/streamer_noise_test.cpp and streamer_window_test.cpp.
 INSTANTIATE_TEST_SUITE_P(Modes, StreamCliMesh,
                          ::testing::Values(MeshCase{"ping_pong", {"--baud", "250000"}},
                                            MeshCase{"credit", {"--advanced-ok", "--baud", "0"}}),
