@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -188,6 +189,17 @@ Header parse_header(const std::string& path, const std::string& text) {
   throw MeshError(fmt::format("{}: the header has no end_header in 10000 lines", path));
 }
 
+// A vertex element without x, y and z would make points of nothing; refuse it by name.
+void require_xyz(const std::string& path, const Element& element) {
+  for (const char* axis : {"x", "y", "z"}) {
+    const bool found = std::any_of(element.properties.begin(), element.properties.end(),
+                                   [&](const Property& p) { return !p.list && p.name == axis; });
+    if (!found && element.count > 0)
+      throw MeshError(
+          fmt::format("{}: the vertex element has no scalar property '{}'", path, axis));
+  }
+}
+
 std::string file_text(const std::string& path) {
   auto text = read_text_file(path);
   if (!text) throw MeshError(fmt::format("{}: cannot open", path));
@@ -204,12 +216,15 @@ TriangleMesh PlyReader::read(const std::string& path) {
   std::vector<std::size_t> corners;
   std::size_t facets = 0;
   for (const auto& element : header.elements) {
+    const bool vertex = element.name == "vertex", face = element.name == "face";
+    if (vertex) require_xyz(path, element);
+    // An element without properties takes no bytes: skip it rather than count to its count.
+    if (element.properties.empty()) continue;
     std::size_t least = 0;
     for (const auto& p : element.properties) least += body.least(p.list ? p.count_size : p.size);
-    if (least > 0 && element.count > body.left() / least)
+    if (element.count > body.left() / least)
       body.fail(fmt::format("the header says {} {} elements; {} bytes cannot hold them",
                             element.count, element.name, body.left()));
-    const bool vertex = element.name == "vertex", face = element.name == "face";
     for (std::size_t i = 0; i < element.count; ++i) {
       double xyz[3] = {0, 0, 0};
       bool face_list_read = false;

@@ -57,14 +57,14 @@ TEST(MeshReader, ObjOffAndPlyReadTheSameBox) {
 }
 
 // Binary PLY of the 20 × 10 × 3 box in either byte order: double coordinates, an extra
-// property, uchar lengths and int indices, and an element the reader skips.
+// property, uchar lengths and int indices, an element the reader skips and one of no bytes.
 void write_binary_ply(const std::filesystem::path& path, bool big_endian) {
   std::ofstream out(path, std::ios::binary);
   out << "ply\nformat " << (big_endian ? "binary_big_endian" : "binary_little_endian")
       << " 1.0\ncomment made by the test\nelement vertex 8\nproperty double x\n"
          "property double y\nproperty double z\nproperty uchar red\nelement face 6\n"
          "property list uchar int vertex_indices\nelement edge 1\nproperty int vertex1\n"
-         "property int vertex2\nend_header\n";
+         "property int vertex2\nelement bare 1000000000\nend_header\n";
   auto put = [&](auto value) {
     char bytes[sizeof value];
     std::memcpy(bytes, &value, sizeof value);
@@ -117,6 +117,11 @@ TEST(MeshReader, HostileCountsAreRefusedBeforeAnythingIsAllocated) {
                             "0 0 0\n1 0 0\n0 1 0\n2000000000 0 1 2\n"},
       {"no-end.ply", "ply\nformat ascii 1.0\nelement vertex 3\n"},
       {"zero-index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n"},
+      // Found by fuzz_mesh_reader in CI: vertices of no bytes, 4e8 of them, took 9.6 GB.
+      {"bare-vertices.ply", "ply\nformat ascii 1.0\nelement vertex 400000000\nend_header\n0 0 0\n"},
+      {"no-z.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
+       "property float y\nend_header\n0 0\n1 0\n0 1\n"},
   };
   const std::vector<std::string> said = {
       "many-faces.off:2: the header says 3 points and 1000000000 facets, the file has 5 lines left",
@@ -127,6 +132,8 @@ TEST(MeshReader, HostileCountsAreRefusedBeforeAnythingIsAllocated) {
       "2000000000 is not a count or index the file can hold",
       "no-end.ply:4: the header has no end_header",
       "zero-index.obj: facet 1 names point 4, the file has 3 points",
+      "bare-vertices.ply: the vertex element has no scalar property 'x'",
+      "no-z.ply: the vertex element has no scalar property 'z'",
   };
   for (std::size_t i = 0; i < files.size(); ++i) {
     const auto path = dir / files[i].first;
