@@ -7,6 +7,7 @@
 #include "geometry/mesh_slicer.hpp"
 #include "geometry/mesh_topology.hpp"
 #include "geometry/path_order.hpp"
+#include "geometry/path_simplifier.hpp"
 #include "geometry/toolpath_generator.hpp"
 #include "profiles/settings.hpp"
 
@@ -64,7 +65,13 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
   std::vector<std::vector<Island>> islands(n);
   {
     auto cuts = MeshSlicer(mesh, topology).slice(heights, dx, dy);
-    for (std::size_t i = 0; i < cut_layers.size(); ++i) islands[cut_layers[i]] = std::move(cuts[i]);
+    // Simplified once here, so that every offset and clip below, and the walls, work on it.
+    const PathSimplifier simplifier(settings.get_real("path_resolution_mm"),
+                                    settings.get_real("path_deviation_mm"));
+    for (std::size_t i = 0; i < cut_layers.size(); ++i) {
+      simplifier.simplify(cuts[i]);
+      islands[cut_layers[i]] = std::move(cuts[i]);
+    }
   }
   std::vector<ClipperLib::Paths> outlines(n);
   for (std::size_t i = 0; i < n; ++i) outlines[i] = flatten(islands[i]);

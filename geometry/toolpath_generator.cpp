@@ -267,6 +267,9 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
   const double angle =
       (params_.infill_angle_deg + 90.0 * (layer_index % 2)) * std::numbers::pi / 180.0;
   const int wall_count = std::max(0, rule.wall_count);
+  // A skin or infill line shorter than half its width is a dot in a corner the walls' overlap
+  // covers; it costs a travel and a line on the link for almost no plastic.
+  const double min_line_mm = 0.5 * lw_mm;
 
   for (const Island& island : islands) {
     IslandToolpaths out;
@@ -311,13 +314,13 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
       infill_area = fill_clip;  // no solid skin: the whole inside is sparse
     }
     for (const auto& line : scan_lines(skin_area, angle, lw_mm, lw_mm / 2)) {
-      if (length_of(line.first, line.second) < 0.1 * lw_mm) continue;
+      if (length_of(line.first, line.second) < min_line_mm) continue;
       out.skin.push_back(line_path(Feature::skin, line, lw_mm, rule.flow_of(Feature::skin)));
     }
     if (params_.infill_density_percent > 0 && !infill_area.empty()) {
       const double spacing = lw_mm * 100.0 / params_.infill_density_percent;
       for (const auto& line : scan_lines(infill_area, angle, spacing, spacing / 2)) {
-        if (length_of(line.first, line.second) < 0.1 * lw_mm) continue;
+        if (length_of(line.first, line.second) < min_line_mm) continue;
         out.infill.push_back(
             line_path(Feature::infill, line, lw_mm, rule.flow_of(Feature::infill)));
       }

@@ -79,6 +79,8 @@ const std::vector<SettingDef>& build_table() {
       {"infill_angle_deg", T::real, G::slicing, "°", "45", -180, 180, {}, "Infill and skin line angle; it turns by 90° every layer."},
       {"infill_overlap_percent", T::real, G::slicing, "%", "15", 0, 100, {}, "How far infill and skin lines reach into the innermost wall, in % of the line width."},
       {"gap_fill", T::boolean, G::slicing, "", "true", 0, 0, {}, "Fill gaps too narrow for another wall (thin teeth) with solid lines."},
+      {"path_resolution_mm", T::real, G::slicing, "mm", "0.5", 0, 10, {}, "Walls and gap-fill loops lose a point next to a segment shorter than this when the path stays within path_deviation_mm (0 keeps every point). Fewer, longer segments keep a USB link ahead of the planner on curves."},
+      {"path_deviation_mm", T::real, G::slicing, "mm", "0.025", 0, 1, {}, "Largest distance the simplified wall may lie from the sliced one, either way (0 keeps every point)."},
       {"center_part", T::boolean, G::slicing, "", "true", 0, 0, {}, "Centre the part on the bed; otherwise keep the file's XY coordinates."},
       {"repair_part", T::boolean, G::slicing, "", "true", 0, 0, {}, "Repair the part's mesh as read (weld, remove degenerate and duplicate facets, orient, stitch, fill small holes) and report what was fixed; false (`--strict`) refuses any defect."},
       {"repair_weld_tolerance", T::real, G::slicing, "mm", "0.01", 0, 1, {}, "Largest distance between points merged by the repair; the distance used is at most 1e-4 of the part's bounding-box diagonal."},

@@ -41,12 +41,14 @@ double distance_to_segment(const Point2& p, const Point2& a, const Point2& b) {
   return std::hypot(p.x - (a.x + t * dx), p.y - (a.y + t * dy));
 }
 
-// True when p lies inside the extruded band of some path (rectangular cross-section model).
-bool covered(const LayerToolpaths& layer, const Point2& p) {
+// True when p lies inside the extruded band of some path (rectangular cross-section model),
+// widened by slack_mm.
+bool covered(const LayerToolpaths& layer, const Point2& p, double slack_mm = 1e-3) {
   for (const auto& path : layer.paths) {
     const std::size_t n = path.points.size();
     for (std::size_t i = 0; i + 1 < n + (path.closed ? 1 : 0); ++i)
-      if (distance_to_segment(p, path.points[i], path.points[(i + 1) % n]) <= path.width / 2 + 1e-3)
+      if (distance_to_segment(p, path.points[i], path.points[(i + 1) % n]) <=
+          path.width / 2 + slack_mm)
         return true;
   }
   return false;
@@ -190,22 +192,29 @@ TEST(Slicer, ThinToothIsFilledNotHollow) {
 }
 
 TEST(Slicer, CurvedThinToothIsFilledNotHollow) {
-  const auto settings = profiles::Settings::defaults();
   const double inner = 10, width = 1.0, sweep = 90;
   const auto mesh = test::arc_strip(inner, width, sweep, 3, 90);
   ASSERT_NO_THROW(MeshCheck::check(mesh, BuildVolume{}));
-  const auto stack = Slicer::slice(mesh, settings, false);
-  const auto box = mesh.bounding_box();
-  const double ox = stack.part_box.min_x - box.min_x, oy = stack.part_box.min_y - box.min_y;
-  const auto& layer = stack.layers[5];
-  const double margin = 0.1;
-  for (double r = inner + margin; r <= inner + width - margin + 1e-9; r += 0.05) {
-    const double step = 0.05 / r;
-    for (double a = margin / r; a <= sweep * std::numbers::pi / 180 - margin / r; a += step)
-      ASSERT_TRUE(covered(layer, {ox + r * std::cos(a), oy + r * std::sin(a)}))
-          << "hollow at r " << r << " angle " << a * 180 / std::numbers::pi;
+  // Simplified, the strip's two edges turn into chords of their own, so the gap between the
+  // wall loops is 0.2 mm give or take twice the deviation: the fill may miss that much.
+  for (const double resolution_mm : {0.0, 0.5}) {
+    auto settings = profiles::Settings::defaults();
+    settings.set_from_text("path_resolution_mm", std::to_string(resolution_mm), "test");
+    const double slack_mm = resolution_mm > 0 ? settings.get_real("path_deviation_mm") : 1e-3;
+    const auto stack = Slicer::slice(mesh, settings, false);
+    const auto box = mesh.bounding_box();
+    const double ox = stack.part_box.min_x - box.min_x, oy = stack.part_box.min_y - box.min_y;
+    const auto& layer = stack.layers[5];
+    const double margin = 0.1;
+    for (double r = inner + margin; r <= inner + width - margin + 1e-9; r += 0.05) {
+      const double step = 0.05 / r;
+      for (double a = margin / r; a <= sweep * std::numbers::pi / 180 - margin / r; a += step)
+        ASSERT_TRUE(covered(layer, {ox + r * std::cos(a), oy + r * std::sin(a)}, slack_mm))
+            << "resolution " << resolution_mm << ": hollow at r " << r << " angle "
+            << a * 180 / std::numbers::pi;
+    }
+    EXPECT_NEAR(extruded_volume(stack), mesh.signed_volume(), 0.05 * mesh.signed_volume());
   }
-  EXPECT_NEAR(extruded_volume(stack), mesh.signed_volume(), 0.05 * mesh.signed_volume());
 }
 
 TEST(Slicer, InfillAngleTurnsEveryLayer) {
