@@ -90,6 +90,14 @@ GcodeWriter::GcodeWriter(const profiles::Settings& settings) {
   feature_speed_mm_s_[static_cast<int>(Feature::skin)] = settings.get_real("skin_speed_mm_s");
   feature_speed_mm_s_[static_cast<int>(Feature::infill)] = settings.get_real("infill_speed_mm_s");
   first_layer_speed_mm_s_ = settings.get_real("first_layer_speed_mm_s");
+  min_layer_time_s_ = settings.get_real("min_layer_time_s");
+  min_print_speed_mm_s_ = settings.get_real("min_print_speed_mm_s");
+  // The line rate the writer keeps each layer under: a share of what the printer's link
+  // carries one line at a time, for lines of a typical 30 bytes.
+  link_lines_s_ =
+      settings.get_real("link_line_rate_percent") / 100 *
+      LinkBudget::ping_pong_lines_s(static_cast<double>(settings.get_int("serial_baud")), 30,
+                                    settings.get_real("link_reply_latency_ms"));
   travel_speed_mm_s_ = settings.get_real("travel_speed_mm_s");
   z_speed_mm_s_ = settings.get_real("max_z_speed_mm_s");
   acceleration_mm_s2_ = settings.get_real("max_acceleration_mm_s2");
@@ -120,14 +128,17 @@ class GcodeWriteSession {
     bool region_known = false;
     profiles::Region region = profiles::Region::plain;
     for (const auto& layer : stack.layers) {
-      if (!region_known || layer.region != region) {
-        region_known = true;
-        region = layer.region;
-        layer_begin(layer, true);
-      } else {
-        layer_begin(layer, false);
-      }
+      count_lines();
+      const std::size_t commands_before = commands_, bytes_before = command_bytes_;
+      const double time_before = estimate_.total_s();
+      layer_begin(layer, !region_known || layer.region != region);
+      region_known = true;
+      region = layer.region;
       write_layer(layer);
+      count_lines();
+      summary_.layer_loads.push_back({layer.index, commands_ - commands_before,
+                                      command_bytes_ - bytes_before,
+                                      estimate_.total_s() - time_before});
       if (stack.mesh_pause && stack.mesh_pause->after_layer == layer.index)
         pause(*stack.mesh_pause);
     }
@@ -165,9 +176,19 @@ class GcodeWriteSession {
     count_lines();
     return lines_ + 1;
   }
+  // Counts the lines of the buffer not yet counted, and among them the commands a host sends
+  // (not comments, not '@' host lines) with their bytes.
   void count_lines() {
-    lines_ += static_cast<std::size_t>(
-        std::count(buffer_.begin() + static_cast<std::ptrdiff_t>(counted_), buffer_.end(), '\n'));
+    for (std::size_t i = counted_; i < buffer_.size(); ++i) {
+      const char c = buffer_[i];
+      if (line_start_) in_command_ = c != ';' && c != '@' && c != '\n';
+      if (in_command_) {
+        ++command_bytes_;
+        if (line_start_) ++commands_;
+      }
+      line_start_ = c == '\n';
+      if (line_start_) ++lines_;
+    }
     counted_ = buffer_.size();
   }
 
@@ -287,6 +308,7 @@ class GcodeWriteSession {
     layer_z_ = to_scaled(layer.z, GcodeFormat::xyz_decimals);
     move_z(layer_z_);
     const bool first = layer.index == 0;
+    const Slowdown slow = slowdown(layer, first);
     for (const auto& path : layer.paths) {
       if (path.points.size() < 2) continue;
       const int feature = static_cast<int>(path.feature);
@@ -297,8 +319,8 @@ class GcodeWriteSession {
         buffer_ += profiles::to_string(path.feature);
         buffer_ += '\n';
       }
-      const double speed = first ? w_.first_layer_speed_mm_s_ : w_.feature_speed_mm_s_[feature];
-      const std::int64_t feed = feed_of(speed);
+      const double speed = speed_of(path, first);
+      const std::int64_t feed = feed_of(slow.speed(speed, w_.min_print_speed_mm_s_));
       const double e_per_mm = w_.e_per_mm(path.width, layer.height, path.flow);
       travel_to(path.points.front(), path.travel_inside);
       for (std::size_t i = 1; i < path.points.size(); ++i)
@@ -306,6 +328,55 @@ class GcodeWriteSession {
       if (path.closed && path.points.size() >= 3) extrude_to(path.points.front(), e_per_mm, feed);
       flush_if_full();
     }
+  }
+
+  double speed_of(const geometry::ExtrusionPath& path, bool first) const {
+    return first ? w_.first_layer_speed_mm_s_
+                 : w_.feature_speed_mm_s_[static_cast<int>(path.feature)];
+  }
+
+  // The factors a layer's extrusion speeds are slowed by (1 = not at all):
+  // - cooling: a layer that would print in less than min_layer_time_s is slowed to take that
+  //   long, never below min_print_speed_mm_s, as PrusaSlicer's slowdown_below_layer_time and
+  //   Cura's cool_min_layer_time do;
+  // - the link: a layer whose lines would come faster than link_line_rate_percent of what the
+  //   serial link carries one at a time (a cone's tip: 40 lines in 0.3 s at 10 mm/s) is slowed
+  //   until they do not, below min_print_speed_mm_s if need be, so the planner never runs dry.
+  struct Slowdown {
+    double cooling = 1, link = 1;
+    double speed(double feature_mm_s, double min_mm_s) const {
+      return std::min(std::max(feature_mm_s * cooling, std::min(feature_mm_s, min_mm_s)),
+                      feature_mm_s * link);
+    }
+  };
+  Slowdown slowdown(const geometry::LayerToolpaths& layer, bool first) const {
+    double extrude_s = 0, travel_mm = 0, lines = 3;  // Z move, G92 E0, fan or temperature
+    const geometry::Point2* end = nullptr;
+    for (const auto& path : layer.paths) {
+      const auto& points = path.points;
+      if (points.size() < 2) continue;
+      double length = 0;
+      for (std::size_t i = 1; i < points.size(); ++i)
+        length += std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
+      if (path.closed && points.size() >= 3)
+        length +=
+            std::hypot(points.front().x - points.back().x, points.front().y - points.back().y);
+      extrude_s += length / speed_of(path, first);
+      lines += static_cast<double>(points.size()) + 3;  // moves, travel, retract, unretract
+      if (end != nullptr)
+        travel_mm += std::hypot(points.front().x - end->x, points.front().y - end->y);
+      end = path.closed ? &points.front() : &points.back();
+    }
+    Slowdown out;
+    if (extrude_s <= 0) return out;
+    const double travel_s = travel_mm / w_.travel_speed_mm_s_;
+    if (w_.min_layer_time_s_ > 0 && extrude_s + travel_s < w_.min_layer_time_s_)
+      out.cooling = extrude_s / (w_.min_layer_time_s_ - travel_s);
+    if (w_.link_lines_s_ > 0) {
+      const double link_s = lines / w_.link_lines_s_;
+      if (extrude_s + travel_s < link_s) out.link = extrude_s / std::max(link_s - travel_s, 1e-9);
+    }
+    return out;
   }
 
   // --- moves ---
@@ -474,6 +545,8 @@ class GcodeWriteSession {
   std::string buffer_;
   std::size_t counted_ = 0;  // bytes of buffer_ whose newlines are in lines_
   std::size_t lines_ = 0;
+  std::size_t commands_ = 0, command_bytes_ = 0;
+  bool line_start_ = true, in_command_ = false;
 
   // Position as written, in steps of 0.001 mm; E in steps of 0.00001 mm (absolute E counter).
   std::int64_t x_ = 0, y_ = 0, z_ = 0, layer_z_ = 0, e_ = 0;

@@ -10,6 +10,7 @@
 #include "geometry/toolpath.hpp"
 #include "printer/firmware_pause.hpp"
 #include "printer/gcode_flavour.hpp"
+#include "printer/link_budget.hpp"
 
 namespace zipfab::profiles {
 class Settings;
@@ -28,6 +29,7 @@ struct GcodeSummary {
   std::size_t lines = 0;
   std::size_t bytes = 0;
   std::vector<std::size_t> layer_lines;  // 1-based line of each layer's ";LAYER:" comment
+  std::vector<LayerLoad> layer_loads;    // what each layer costs the serial link
   std::vector<geometry::PausePoint> pauses;
   std::vector<std::size_t> pause_lines;  // 1-based line of each "@pause" or firmware sequence
 };
@@ -44,6 +46,8 @@ struct GcodeSummary {
 //     layers with paths: [absolute E: G92 E0]  G1 Z<z> at max_z_speed_mm_s, then per path:
 //       ;TYPE:<feature> when it changes, travel (G0) with retraction when longer than
 //       retract_min_travel (and travel_lift), unretract, G1 X Y E ... (closed: back to the start)
+//       at the feature's speed, slowed on a layer shorter than min_layer_time_s or one whose
+//       lines would come faster than link_line_rate_percent of the serial link
 //     after the pause layer: "@pause mesh layer=<i> z=<z.3f>" (host) or the firmware sequence
 //   M107, the end G-code, summary comments (filament, time).
 // E per mm of path = flow × extrusion_multiplier × width × layer height / (π d² / 4)
@@ -87,6 +91,8 @@ class GcodeWriter {
   double retract_length_, retract_speed_mm_s_, retract_min_travel_, travel_lift_;
   double feature_speed_mm_s_[4];  // indexed by profiles::Feature
   double first_layer_speed_mm_s_, travel_speed_mm_s_, z_speed_mm_s_, acceleration_mm_s2_;
+  double min_layer_time_s_, min_print_speed_mm_s_;
+  double link_lines_s_;  // 0: no limit
   FirmwarePauseOptions pause_;
 };
 

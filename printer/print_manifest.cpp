@@ -32,12 +32,22 @@ nlohmann::json PrintManifest::make(const geometry::LayerStack& stack,
   out["input_sha256"] = std::string(input_sha256);
   out["layer_count"] = stack.layers.size();
   nlohmann::json layers = nlohmann::json::array();
-  for (const auto& layer : stack.layers)
-    layers.push_back({{"index", layer.index},
-                      {"z", rounded(layer.z, 3)},
-                      {"height", rounded(layer.height, 3)},
-                      {"region", std::string(profiles::to_string(layer.region))}});
+  for (std::size_t i = 0; i < stack.layers.size(); ++i) {
+    const auto& layer = stack.layers[i];
+    nlohmann::json entry = {{"index", layer.index},
+                            {"z", rounded(layer.z, 3)},
+                            {"height", rounded(layer.height, 3)},
+                            {"region", std::string(profiles::to_string(layer.region))}};
+    if (i < summary.layer_loads.size()) {
+      const auto& load = summary.layer_loads[i];
+      entry["commands"] = load.commands;
+      entry["time_s"] = rounded(load.time_s, 2);
+      entry["lines_per_s"] = load.time_s > 0 ? rounded(load.commands / load.time_s, 1) : 0.0;
+    }
+    layers.push_back(std::move(entry));
+  }
   out["layers"] = std::move(layers);
+  out["link_budget"] = link_budget(settings, summary).to_json();
   nlohmann::json pauses = nlohmann::json::array();
   const std::string& mode = settings.get_string("pause_mode");
   for (std::size_t i = 0; i < summary.pauses.size(); ++i) {
@@ -59,6 +69,12 @@ nlohmann::json PrintManifest::make(const geometry::LayerStack& stack,
   out["gcode_lines"] = summary.lines;
   out["settings"] = settings_json(settings);
   return out;
+}
+
+LinkBudget PrintManifest::link_budget(const profiles::Settings& settings,
+                                      const GcodeSummary& summary) {
+  return LinkBudget(summary.layer_loads, static_cast<double>(settings.get_int("serial_baud")),
+                    settings.get_real("link_reply_latency_ms"));
 }
 
 nlohmann::json PrintManifest::settings_json(const profiles::Settings& settings) {

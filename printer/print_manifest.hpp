@@ -18,7 +18,9 @@ namespace zipfab::printer {
 
 // The manifest's keys (docs/gcode.md):
 //   generator, generator_version, gcode_file, input_sha256,
-//   layer_count, layers [{index, z, height, region}], pauses [{after_layer, z, reason, mode,
+//   layer_count, layers [{index, z, height, region, commands, time_s, lines_per_s}],
+//   link_budget {baud, reply_latency_ms, busiest_layer, lines_per_s, ping_pong_lines_s, share},
+//   pauses [{after_layer, z, reason, mode,
 //   line}], bonding_flow, filament_mm, filament_g, estimated_time_s, bounding_box {min [x,y,z], max
 //   [x,y,z]} of the extrusions as written (null if none), part_box {min, max} of the part as
 //   placed, gcode_lines, settings {key: text value as in a YAML profile}, for every setting.
@@ -27,6 +29,9 @@ struct PrintManifest {
   static nlohmann::json make(const geometry::LayerStack& stack, const profiles::Settings& settings,
                              const GcodeSummary& summary, std::string_view input_sha256,
                              std::string_view gcode_file_name);
+
+  // Each layer's line rate against the printer's link (serial_baud, link_reply_latency_ms).
+  static LinkBudget link_budget(const profiles::Settings& settings, const GcodeSummary& summary);
 
   // The "settings" object: every setting's text value, as in a YAML profile.
   static nlohmann::json settings_json(const profiles::Settings& settings);

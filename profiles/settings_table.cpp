@@ -36,6 +36,8 @@ const std::vector<SettingDef>& build_table() {
       {"pause_retract_length", T::real, G::printer, "mm", "2", 0, 20, {}, "Filament retracted before parking at a pause."},
       {"pause_mode", T::choice, G::printer, "", "host", 0, 0, {"host", "m0", "m600", "m25"}, "How the mesh pause is done: `host` writes a `@pause mesh` marker the zipfab streamer " "executes; m0/m600/m25 write the full firmware sequence for printing from the printer's own " "storage."},
       {"serial_baud", T::integer, G::printer, "baud", "115200", 9600, 4000000, {}, "Serial baud rate."},
+      {"link_reply_latency_ms", T::real, G::printer, "ms", "4", 0, 1000, {}, "How long the printer takes to answer a line, as the host sees it (the USB bridge's latency timer and the firmware's loop; 1-4 ms for a board's own USB or a CH340, 16 ms for an FTDI adapter's default). Used for the manifest's link budget."},
+      {"link_line_rate_percent", T::real, G::printer, "%", "60", 0, 100, {}, "The G-code writer slows a layer whose lines would come faster than this share of what serial_baud carries one line at a time (with link_reply_latency_ms), so that the planner never runs dry on a USB link (0 = no limit)."},
       {"rx_buffer_bytes", T::integer, G::printer, "bytes", "128", 32, 65536, {}, "Firmware serial receive buffer size (Marlin RX_BUFFER_SIZE)."},
       {"command_buffer_lines", T::integer, G::printer, "lines", "4", 1, 256, {}, "Firmware command queue length (Marlin BUFSIZE)."},
       {"max_line_bytes", T::integer, G::printer, "bytes", "96", 32, 1024, {}, "Longest line the firmware accepts (Marlin MAX_CMD_SIZE)."},
@@ -60,6 +62,8 @@ const std::vector<SettingDef>& build_table() {
       {"fan_start_layer", T::integer, G::material, "", "1", 0, 1000, {}, "First layer index with the fan on (0 = from the start)."},
       {"filament_density_g_cm3", T::real, G::material, "g/cm³", "1.24", 0.5, 3.0, {}, "Filament density for the mass estimate."},
       {"extrusion_multiplier", T::real, G::material, "", "1.0", 0.5, 1.5, {}, "Material flow calibration, applied to every extrusion."},
+      {"min_layer_time_s", T::real, G::material, "s", "5", 0, 600, {}, "Cooling: a layer that would print faster than this has its extrusions slowed (0 = never), as PrusaSlicer's slowdown_below_layer_time and Cura's cool_min_layer_time."},
+      {"min_print_speed_mm_s", T::real, G::material, "mm/s", "10", 1, 500, {}, "The slowest the cooling slow-down goes."},
       {"retract_length", T::real, G::material, "mm", "1", 0, 20, {}, "Retraction on long travel."},
       {"retract_speed_mm_s", T::real, G::material, "mm/s", "35", 1, 200, {}, "Retraction and unretraction speed."},
       // --- mesh ---

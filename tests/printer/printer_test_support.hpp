@@ -17,6 +17,9 @@ inline profiles::Settings plain_settings() {
   auto settings = profiles::Settings::defaults();
   settings.set_from_text("start_gcode", "G28", "test");
   settings.set_from_text("end_gcode", "M84", "test");
+  // The layout tests write tiny layers at the features' own speeds; the slow-downs have theirs.
+  settings.set_from_text("min_layer_time_s", "0", "test");
+  settings.set_from_text("link_line_rate_percent", "0", "test");
   return settings;
 }
 

@@ -85,6 +85,7 @@ std::string summary_text(const std::filesystem::path& gcode_path,
   }
   out += fmt::format("  filament {:.1f} mm ({:.2f} g), estimated time {}\n", summary.filament_mm,
                      summary.filament_g, duration_text(summary.estimated_time_s));
+  out += printer::PrintManifest::link_budget(settings, summary).summary_line();
   return out;
 }
 
@@ -114,6 +115,7 @@ int run_slice(const SliceOptions& options) {
     std::cout << part.filename().string() << ": " << part_mesh.report.summary() << "\n";
   if (!options.quiet)
     std::cout << summary_text(files.directory() / gcode_name, settings, stack, summary);
+  std::cerr << printer::PrintManifest::link_budget(settings, summary).warning();
   return exit_ok;
 }
 
