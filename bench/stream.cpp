@@ -5,8 +5,13 @@
 // noise tables (bench/stream_noise.hpp): credit, ping-pong and auto at 0 %, 0.1 % and 2 % line
 // noise, and auto over many seeds at 2 % and 0.01 %. Run by hand; never part of ctest.
 //
+// Then the planner table (bench/stream_planner.hpp): PrusaSlicer's cone from layer 40,
+// unsimplified and simplified, streamed for --planner-seconds at time_scale 1 with the planner
+// reporting.
+//
 //   build/bench/stream [--lines N] [--keep DIR] [--seeds N] [--noise-moves N]
-//                      [--parallel N] [--time-scale S] [--only throughput|noise]
+//                      [--parallel N] [--time-scale S] [--only throughput|noise|planner]
+//                      [--planner-stl FILE] [--planner-from-layer L] [--planner-seconds S]
 #include <fmt/format.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -25,6 +30,7 @@
 #include <vector>
 
 #include "bench/stream_noise.hpp"
+#include "bench/stream_planner.hpp"
 
 namespace fs = std::filesystem;
 
@@ -287,6 +293,9 @@ int main(int argc, char** argv) {
   double time_scale = 0;
   std::string only;
   fs::path dir = fs::temp_directory_path() / "zipfab-bench-stream";
+  fs::path planner_stl = "/usr/share/PrusaSlicer/shapes/cone.stl";
+  double planner_seconds = 60;
+  int planner_from_layer = 40;
   for (int i = 1; i + 1 < argc; i += 2) {
     std::string key = argv[i];
     if (key == "--lines") lines = std::atoi(argv[i + 1]);
@@ -297,10 +306,16 @@ int main(int argc, char** argv) {
       parallel = static_cast<std::size_t>(std::max(1, std::atoi(argv[i + 1])));
     if (key == "--only") only = argv[i + 1];
     if (key == "--time-scale") time_scale = std::atof(argv[i + 1]);
+    if (key == "--planner-stl") planner_stl = argv[i + 1];
+    if (key == "--planner-seconds") planner_seconds = std::atof(argv[i + 1]);
+    if (key == "--planner-from-layer") planner_from_layer = std::atoi(argv[i + 1]);
   }
   fs::remove_all(dir);
   fs::create_directories(dir);
-  if (only != "noise") throughput_table(lines, dir);
-  if (only != "throughput") noise_tables(seeds, noise_moves, parallel, time_scale, dir);
+  if (only.empty() || only == "throughput") throughput_table(lines, dir);
+  if (only.empty() || only == "noise") noise_tables(seeds, noise_moves, parallel, time_scale, dir);
+  if (only.empty() || only == "planner")
+    zipfab::bench::planner_table(fs::path(ZIPFAB_BINARY_DIR) / "tools" / "zipfab", planner_stl,
+                                 planner_from_layer, planner_seconds, dir / "planner");
   return 0;
 }

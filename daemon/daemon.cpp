@@ -747,11 +747,15 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
     nlohmann::json link = {{"window", nullptr},
                            {"resend_requests", nullptr},
                            {"stray_acks", j.stray_acks},
-                           {"stray_commands", j.stray_commands}};
+                           {"stray_commands", j.stray_commands},
+                           {"planner_starved_s", nullptr}};
     if (entry->streaming) {
       const auto live = session.snapshot();
       link["window"] = live.credit_window ? "credit" : "ping-pong";
       link["resend_requests"] = live.resend_requests;
+      // Seconds the planner held at most one move (ADVANCED_OK's P); null without reports.
+      if (live.planner_move_oks > 0)
+        link["planner_starved_s"] = std::round(live.planner_starved_s * 10) / 10;
       if (live.commands_acked >= acked) {
         acked = live.commands_acked;
         layer = live.last_acked_layer;

@@ -69,6 +69,11 @@ struct PrintJobState {
   // whose line ran as a command (not answered "Unknown command").
   std::uint64_t stray_acks = 0;
   std::uint64_t stray_commands = 0;
+  // The planner (ADVANCED_OK's P, printer/planner_watch.hpp): seconds it held at most one move
+  // while the file streamed, and the moves whose ok reported it.
+  double planner_starved_s = 0;
+  std::uint64_t planner_move_oks = 0;
+  std::uint64_t planner_starved_oks = 0;
 
   double fraction_done() const {
     return bytes_total ? static_cast<double>(bytes_acked) / static_cast<double>(bytes_total) : 0.0;

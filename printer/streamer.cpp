@@ -641,6 +641,24 @@ void Streamer::ack_through_number(std::int64_t n) {
   }
 }
 
+// A move of the file acknowledged while streaming tells how deep the planner is.
+void Streamer::watch_planner(std::int64_t ok_line, int planner_free) {
+  const auto entry = std::find_if(inflight_.begin(), inflight_.end(),
+                                  [&](const InFlight& f) { return f.n && *f.n == ok_line; });
+  bool move = false;
+  if (entry != inflight_.end() && entry->source && phase_ == Phase::streaming) {
+    const std::string& c = entry->command;
+    move = c.size() >= 2 && c[0] == 'G' && c[1] >= '0' && c[1] <= '3' &&
+           (c.size() == 2 || c[2] == ' ');
+  }
+  const double now_s = std::chrono::duration<double>(Clock::now().time_since_epoch()).count();
+  planner_watch_.on_ok(planner_free, now_s, move);
+  std::lock_guard lock(mutex_);
+  job_.planner_starved_s = planner_watch_.starved_s();
+  job_.planner_move_oks = planner_watch_.move_oks();
+  job_.planner_starved_oks = planner_watch_.starved_oks();
+}
+
 void Streamer::handle_ok(const PrinterReply& reply) {
   bool unnumbered =
       std::any_of(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
@@ -665,6 +683,7 @@ void Streamer::handle_ok(const PrinterReply& reply) {
     bare_oks_ = 0;
     bool matched = std::any_of(inflight_.begin(), inflight_.end(),
                                [&](const InFlight& f) { return f.n && *f.n == *reply.ok_line; });
+    if (reply.planner_free) watch_planner(*reply.ok_line, *reply.planner_free);
     ack_through_number(*reply.ok_line);
     queued_known_ = 0;
     if (reply.buffer_free) {
@@ -1019,6 +1038,7 @@ void Streamer::end_stall() {
 
 void Streamer::begin_pause(PauseReason reason, int layer, double marker_z,
                            std::uint64_t marker_file_line) {
+  planner_watch_.interrupt();  // the planner drains on purpose now
   phase_ = Phase::recording;
   pause_reason_ = reason;
   pause_event_ = PauseEvent{};

@@ -21,6 +21,7 @@
 #include "printer/line_protocol.hpp"
 #include "printer/link.hpp"
 #include "printer/pause_watch.hpp"
+#include "printer/planner_watch.hpp"
 #include "printer/print_job_state.hpp"
 #include "printer/printer_reply.hpp"
 #include "printer/temperature_tracker.hpp"
@@ -229,6 +230,7 @@ class Streamer {
   void send_probe();
   void handle_line(const std::string& line);
   void handle_ok(const PrinterReply& reply);
+  void watch_planner(std::int64_t ok_line, int planner_free);
   void handle_resend(std::int64_t line);
   // An ok WindowPolicy::classify found stray: counted, reported, and (stray_command: pause)
   // the print parks once the lines in flight are settled.
@@ -285,6 +287,7 @@ class Streamer {
   bool firmware_announced_start_ = false;
   bool restoring_ = false;  // restore_pause() until the park position is verified
   WindowPolicy window_;
+  PlannerWatch planner_watch_;
   std::string unknown_command_;  // the line before this one was "echo:Unknown command ..."
   Phase phase_ = Phase::connecting;
 

@@ -662,8 +662,14 @@ void SimFirmware::move(const Command& c, double now_s) {
   stats_.sim_motion_s += duration_s;
   double end_s = now_s;
   if (duration_s > 0 && opt_.time_scale > 0) {
+    // The planner ran dry: the last move ended before this one came.
+    if (planner_count(now_s) == 0 && last_move_end_s_ > 0 && now_s > last_move_end_s_) {
+      stats_.planner_gap_s += now_s - last_move_end_s_;
+      ++stats_.planner_gaps;
+    }
     const double start = planner_.empty() ? now_s : std::max(now_s, planner_.back());
     end_s = start + duration_s * opt_.time_scale;
+    last_move_end_s_ = end_s;
     planner_.push_back(end_s);
   }
   if (distance > 0) timers_.note_motion(end_s, ne != e_);

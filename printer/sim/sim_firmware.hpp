@@ -122,6 +122,7 @@ class SimFirmware {
 
   std::deque<Command> queue_;
   std::deque<double> planner_;  // real end time of each planned move
+  double last_move_end_s_ = 0;  // of the last move planned (0: none yet)
 
   // machine state
   double x_ = 0, y_ = 0, z_ = 0, e_ = 0, e_total_ = 0;

@@ -84,6 +84,8 @@ std::string trace_line(const SimStats& s) {
   j["unnumbered_lines"] = s.unnumbered_lines;
   j["keepalives_sent"] = s.keepalives_sent;
   j["sim_motion_s"] = std::round(s.sim_motion_s * 1e3) / 1e3;
+  j["planner_gap_s"] = std::round(s.planner_gap_s * 1e3) / 1e3;
+  j["planner_gaps"] = s.planner_gaps;
   j["halted"] = s.halted;
   j["disconnected"] = s.disconnected;
   return j.dump();
@@ -150,6 +152,8 @@ SimTrace SimTrace::read(const std::string& path) {
       s.unnumbered_lines = j.value("unnumbered_lines", std::int64_t{0});
       s.keepalives_sent = j.value("keepalives_sent", std::int64_t{0});
       s.sim_motion_s = j.value("sim_motion_s", 0.0);
+      s.planner_gap_s = j.value("planner_gap_s", 0.0);
+      s.planner_gaps = j.value("planner_gaps", std::int64_t{0});
       s.halted = j.value("halted", false);
       s.disconnected = j.value("disconnected", false);
       trace.stats = s;

@@ -56,6 +56,10 @@ struct SimStats {
       0;  // lines without N (also the tail of a line an error's flush cut)
   std::int64_t keepalives_sent = 0;  // "echo:busy: ..." lines
   double sim_motion_s = 0;           // simulated seconds of motion and dwell
+  // Real seconds the head stood still between two moves (time_scale > 0), and how often: the
+  // planner ran dry (a dwell, a heater wait or a pause between them counts too).
+  double planner_gap_s = 0;
+  std::int64_t planner_gaps = 0;
   bool halted = false;
   bool disconnected = false;
 };

@@ -325,6 +325,10 @@ int run_stream(const StreamOptions& options) {
       job.lines_sent, job.lines_resent, job.resend_requests, job.timeouts, link->bytes_written(),
       elapsed, streamer.credit_window() ? "credit" : "ping-pong", job.lines_sent_credit,
       job.window_switches, job.stray_acks, job.stray_commands);
+  if (job.planner_move_oks > 0)
+    std::cerr << fmt::format(
+        "  planner: {:.1f} s with at most one move planned ({} of {} moves' oks, ADVANCED_OK)\n",
+        job.planner_starved_s, job.planner_starved_oks, job.planner_move_oks);
   return job.state == printer::JobState::done ? exit_ok : exit_failure;
 }
 

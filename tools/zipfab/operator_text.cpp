@@ -271,8 +271,12 @@ std::string link_line(const Json& link) {
                                : fmt::format("{} stray acknowledgement{} ({} ran a command)",
                                              strays, strays == 1 ? "" : "s", ran);
   if (!member(link, "window").is_string()) return strays == 0 ? std::string() : stray_text;
-  return fmt::format("link: {} window, {} resend requests, {}", text(link, "window"),
-                     integer(link, "resend_requests"), stray_text);
+  const Json& starved = member(link, "planner_starved_s");
+  const std::string planner_text =
+      starved.is_number() ? fmt::format(", planner starved {:.1f} s", starved.get<double>())
+                          : std::string();
+  return fmt::format("link: {} window, {} resend requests, {}{}", text(link, "window"),
+                     integer(link, "resend_requests"), stray_text, planner_text);
 }
 
 std::vector<std::string> printer_block(const Json& printer_status, const std::string& mesh) {
