@@ -14,6 +14,7 @@ struct SimConfig {
   double time_scale = 0.05;       // real s per simulated s of motion
   double heat_time_scale = 0.05;  // real s per simulated s of heating
   bool advanced_ok = false;
+  bool autoreport_temp = true;  // false: Cap:AUTOREPORT_TEMP:0 (zipfab-sim --no-autoreport)
   double corrupt_rate = 0;
   double drop_ok_rate = 0;      // oks the firmware never sends
   double reply_latency_ms = 0;  // replies reach zipfabd this much later

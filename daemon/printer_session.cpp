@@ -1,5 +1,8 @@
 #include "daemon/printer_session.hpp"
 
+#include <chrono>
+#include <cmath>
+
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
@@ -315,7 +318,14 @@ nlohmann::json PrinterSession::status() const {
     const auto hotend = temperatures_.hotend();
     const auto bed = temperatures_.bed();
     temperatures = {{"hotend", {{"actual_c", hotend.current_c}, {"target_c", hotend.target_c}}},
-                    {"bed", {{"actual_c", bed.current_c}, {"target_c", bed.target_c}}}};
+                    {"bed", {{"actual_c", bed.current_c}, {"target_c", bed.target_c}}},
+                    {"age_s", nullptr}};
+    // How old the last report is: a firmware that stopped reporting shows stale figures.
+    if (const auto at = temperatures_.last_report())
+      temperatures["age_s"] =
+          std::round(std::chrono::duration<double>(std::chrono::steady_clock::now() - *at).count() *
+                     10) /
+          10;
   }
   out["temperatures"] = temperatures;
   return out;

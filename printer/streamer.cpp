@@ -71,6 +71,7 @@ StreamerOptions StreamerOptions::from_settings(const profiles::Settings& setting
   options.max_line_bytes = static_cast<std::size_t>(settings.get_int("max_line_bytes"));
   options.baud = static_cast<long>(settings.get_int("serial_baud"));
   options.keepalive_command = settings.get_string("pause_keepalive_gcode");
+  options.printing_poll_s = settings.get_real("temperature_poll_s");
   options.credit_clean_lines = static_cast<std::uint64_t>(settings.get_int("credit_clean_lines"));
   options.stray_command =
       settings.get_string("stray_command") == "warn" ? StrayPolicy::warn : StrayPolicy::pause;
@@ -937,6 +938,24 @@ void Streamer::check_timers(Clock::time_point now) {
     }
   }
   if (phase_ == Phase::paused && !stalled_ && idle() && now >= next_watch_) watch_pause(now);
+  if (phase_ == Phase::streaming && !stalled_ && now >= next_temperature_poll_)
+    poll_temperatures(now);
+}
+
+// Printing on a firmware without auto-report: an M105 every printing_poll_s, as an ordinary
+// queued line, so that the temperatures shown are live (OctoPrint polls every 5 s too).
+void Streamer::poll_temperatures(Clock::time_point now) {
+  const bool auto_report =
+      firmware_.capability("AUTOREPORT_TEMP") && options_.autoreport_interval_s > 0;
+  if (auto_report || options_.printing_poll_s <= 0) {
+    next_temperature_poll_ = Clock::time_point::max();
+    return;
+  }
+  next_temperature_poll_ = now + seconds(options_.printing_poll_s);
+  const bool pending =
+      std::any_of(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return f.m105; }) ||
+      std::find(queue_.begin(), queue_.end(), "M105") != queue_.end();
+  if (!pending) queue_.push_back("M105");
 }
 
 void Streamer::watch_pause(Clock::time_point now) {

@@ -57,17 +57,18 @@ struct StreamerOptions {
   std::size_t max_line_bytes = 96;    // max_line_bytes
   long baud = 115200;                 // serial_baud: for how long bytes take on the wire
 
-  double reply_timeout_s = 6;              // silence (no ok, busy, ...) before an M105 probe
-  double long_command_timeout_s = 1800;    // same while G28/G29/M109/M190/M400/M0/G4 run
-  double probe_timeout_s = 4;              // after each probe
-  int probe_attempts = 2;                  // probes before "printer not responding"
-  double connect_timeout_s = 20;           // whole handshake
-  double boot_quiet_s = 1.5;               // a line this quiet counts as a booted printer
-  double resend_quiet_s = 0.05;            // after a Resend: quiet that ends stale replies
-  int max_resend_repeats = 12;             // requests for the same line before the job fails
-  std::size_t history_lines = 512;         // lines kept for re-sending (> any window)
-  int autoreport_interval_s = 2;           // M155 S<n> when the firmware offers it
-  double paused_poll_s = 5;                // paused: the keep-awake command (and a heater check)
+  double reply_timeout_s = 6;            // silence (no ok, busy, ...) before an M105 probe
+  double long_command_timeout_s = 1800;  // same while G28/G29/M109/M190/M400/M0/G4 run
+  double probe_timeout_s = 4;            // after each probe
+  int probe_attempts = 2;                // probes before "printer not responding"
+  double connect_timeout_s = 20;         // whole handshake
+  double boot_quiet_s = 1.5;             // a line this quiet counts as a booted printer
+  double resend_quiet_s = 0.05;          // after a Resend: quiet that ends stale replies
+  int max_resend_repeats = 12;           // requests for the same line before the job fails
+  std::size_t history_lines = 512;       // lines kept for re-sending (> any window)
+  int autoreport_interval_s = 2;         // M155 S<n> when the firmware offers it
+  double paused_poll_s = 5;              // paused: the keep-awake command (and a heater check)
+  double printing_poll_s = 5;  // printing without auto-report: M105 this often (0 = never)
   std::string keepalive_command = "M105";  // pause_keepalive_gcode, whatever the auto-report
   double bed_tolerance_c = 10;             // paused: warn when the bed falls this far below target
   bool resume_when_responding = false;     // leave "not responding" by itself when replies return
@@ -230,6 +231,7 @@ class Streamer {
   void send_probe();
   void handle_line(const std::string& line);
   void handle_ok(const PrinterReply& reply);
+  void poll_temperatures(Clock::time_point now);
   void watch_planner(std::int64_t ok_line, int planner_free);
   void handle_resend(std::int64_t line);
   // An ok WindowPolicy::classify found stray: counted, reported, and (stray_command: pause)
@@ -334,6 +336,7 @@ class Streamer {
   double idle_timeout_s_ = 0;               // idle_timeout_s
   bool idle_timeout_stops_motors_ = false;  // idle_timeout_stops_motors
   Clock::time_point next_watch_{};
+  Clock::time_point next_temperature_poll_{};
 
   std::atomic<bool> want_resume_{false};
   std::atomic<ResumeMode> want_resume_mode_{ResumeMode::normal};

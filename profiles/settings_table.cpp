@@ -36,6 +36,7 @@ const std::vector<SettingDef>& build_table() {
       {"pause_retract_length", T::real, G::printer, "mm", "2", 0, 20, {}, "Filament retracted before parking at a pause."},
       {"pause_mode", T::choice, G::printer, "", "host", 0, 0, {"host", "m0", "m600", "m25"}, "How the mesh pause is done: `host` writes a `@pause mesh` marker the zipfab streamer " "executes; m0/m600/m25 write the full firmware sequence for printing from the printer's own " "storage."},
       {"serial_baud", T::integer, G::printer, "baud", "115200", 9600, 4000000, {}, "Serial baud rate."},
+      {"temperature_poll_s", T::real, G::printer, "s", "5", 0, 600, {}, "While printing on a firmware without Cap:AUTOREPORT_TEMP, the streamer asks M105 this often so the temperatures shown stay live (OctoPrint's default is 5 s; 0 = never)."},
       {"link_reply_latency_ms", T::real, G::printer, "ms", "4", 0, 1000, {}, "How long the printer takes to answer a line, as the host sees it (the USB bridge's latency timer and the firmware's loop; 1-4 ms for a board's own USB or a CH340, 16 ms for an FTDI adapter's default). Used for the manifest's link budget."},
       {"link_line_rate_percent", T::real, G::printer, "%", "60", 0, 100, {}, "The G-code writer slows a layer whose lines would come faster than this share of what serial_baud carries one line at a time (with link_reply_latency_ms), so that the planner never runs dry on a USB link (0 = no limit)."},
       {"rx_buffer_bytes", T::integer, G::printer, "bytes", "128", 32, 65536, {}, "Firmware serial receive buffer size (Marlin RX_BUFFER_SIZE)."},

@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-emergency-parser", no_ep,
                "Disable the emergency parser (M108/M112/M410/M876)");
   app.add_flag("--no-prompts", no_prompts, "Disable //action:prompt_* (Cap:PROMPT_SUPPORT:0)");
+  bool no_autoreport = false;
+  app.add_flag("--no-autoreport", no_autoreport,
+               "No temperature auto-report (Cap:AUTOREPORT_TEMP:0): the host must ask M105");
   app.add_flag("--no-host-actions", no_actions, "Disable //action: lines");
   app.add_flag("--no-banner", no_banner, "Do not print start and the banner");
   app.add_option("--time-scale", o.time_scale, "Real s per simulated s of motion (0 = instant)")
@@ -114,6 +117,7 @@ int main(int argc, char** argv) {
   o.serial_poll_s = poll_ms / 1000.0;
   o.banner = !no_banner;
   o.prompt_support = !no_prompts;
+  o.autoreport_temp = !no_autoreport;
   o.host_action_commands = !no_actions;
   if (reset_at >= 0) o.reset_at_line = reset_at;
   if (disconnect_at >= 0) o.disconnect_at_line = disconnect_at;

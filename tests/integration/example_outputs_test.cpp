@@ -40,7 +40,8 @@ const std::vector<std::string> new_settings = {"sheet_width",
                                                "repair_weld_tolerance",
                                                "repair_max_hole_perimeter",
                                                "credit_clean_lines",
-                                               "stray_command"};
+                                               "stray_command",
+                                               "temperature_poll_s"};
 
 std::string canonical_manifest_hash(const fs::path& file) {
   json manifest = json::parse(read_text(file));

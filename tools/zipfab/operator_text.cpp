@@ -191,11 +191,16 @@ std::string job_progress_line(const Json& printer_status) {
   std::string status = text(job, "status");
   std::string reason = text(job, "pause_reason");
   if (status == "paused" && !reason.empty()) status += " (" + reason + ")";
-  return fmt::format("{} plate {}/{}  {}  {:.1f} %  ETA {}  hotend {}  bed {}  {}",
+  // Figures older than two poll intervals say how old they are.
+  const Json& age = member(temperatures, "age_s");
+  const std::string age_part = age.is_number() && age.get<double>() > 10
+                                   ? fmt::format(" ({:.0f} s old)", age.get<double>())
+                                   : std::string();
+  return fmt::format("{} plate {}/{}  {}  {:.1f} %  ETA {}  hotend {}  bed {}{}  {}",
                      progress_bar(percent), std::max(1LL, integer(job, "plate")),
                      std::max(1LL, plates_total(job)), layer_part, percent, eta_part,
                      temperature_text(member(temperatures, "hotend")),
-                     temperature_text(member(temperatures, "bed")), status);
+                     temperature_text(member(temperatures, "bed")), age_part, status);
 }
 
 std::string waiting_text(const Json& job, const std::string& mesh) {
