@@ -32,7 +32,9 @@ SimRun planner_run(const std::string& name, int feed_mm_min, int commands) {
 TEST(StreamerPlanner, AFedPlannerIsNotStarved) {
   const auto run = planner_run("fed", 1800, 300);  // 33 ms a segment
   ASSERT_EQ(run.job.state, printer::JobState::done) << run.job.message;
-  EXPECT_GE(run.job.planner_move_oks, 280u);
+  // Most of the 288 moves' oks are counted; one whose line a silence probe's ok (0.1 s here)
+  // acknowledged first is not, and the sanitizer build is slow enough to send a few probes.
+  EXPECT_GE(run.job.planner_move_oks, 250u);
   EXPECT_LT(run.job.planner_starved_s, 0.1);
   EXPECT_LE(run.job.planner_starved_oks, 3u);  // the first move of each layer after a Z move
   EXPECT_LT(run.stats.planner_gap_s, 0.05);
