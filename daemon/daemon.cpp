@@ -748,7 +748,8 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
                            {"resend_requests", nullptr},
                            {"stray_acks", j.stray_acks},
                            {"stray_commands", j.stray_commands},
-                           {"planner_starved_s", nullptr}};
+                           {"planner_starved_s", nullptr},
+                           {"arcs_as_lines", nullptr}};
     if (entry->streaming) {
       const auto live = session.snapshot();
       link["window"] = live.credit_window ? "credit" : "ping-pong";
@@ -756,6 +757,8 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
       // Seconds the planner held at most one move (ADVANCED_OK's P); null without reports.
       if (live.planner_move_oks > 0)
         link["planner_starved_s"] = std::round(live.planner_starved_s * 10) / 10;
+      // Arcs the printer cannot run (Cap:ARCS:0), sent as the G1 segments Marlin would plan.
+      link["arcs_as_lines"] = live.arcs_as_lines;
       if (live.commands_acked >= acked) {
         acked = live.commands_acked;
         layer = live.last_acked_layer;

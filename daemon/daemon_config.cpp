@@ -250,12 +250,27 @@ class Parser {
   }
 
   void parse_sim(const YAML::Node& node, const std::string& prefix, SimConfig& sim) {
-    auto keys = check_keys(
-        node, prefix,
-        {"time_scale", "heat_time_scale", "advanced_ok", "autoreport_temp", "corrupt_rate",
-         "drop_ok_rate", "reply_latency_ms", "serial_poll_ms", "line_rules", "seed", "baud",
-         "program", "stall_at_line", "stall_s", "stray_tail_at_line", "stepper_timeout_s",
-         "idle_timeout_s", "idle_timeout_style", "inactivity_shutdown_s"});
+    auto keys = check_keys(node, prefix,
+                           {"time_scale",
+                            "heat_time_scale",
+                            "advanced_ok",
+                            "autoreport_temp",
+                            "arcs",
+                            "corrupt_rate",
+                            "drop_ok_rate",
+                            "reply_latency_ms",
+                            "serial_poll_ms",
+                            "line_rules",
+                            "seed",
+                            "baud",
+                            "program",
+                            "stall_at_line",
+                            "stall_s",
+                            "stray_tail_at_line",
+                            "stepper_timeout_s",
+                            "idle_timeout_s",
+                            "idle_timeout_style",
+                            "inactivity_shutdown_s"});
     const auto key = [&](const char* name) { return prefix + "." + name; };
     if (keys.contains("time_scale"))
       sim.time_scale = non_negative(keys["time_scale"], key("time_scale"));
@@ -265,6 +280,7 @@ class Parser {
       sim.advanced_ok = bool_value(keys["advanced_ok"], key("advanced_ok"));
     if (keys.contains("autoreport_temp"))
       sim.autoreport_temp = bool_value(keys["autoreport_temp"], key("autoreport_temp"));
+    if (keys.contains("arcs")) sim.arcs = bool_value(keys["arcs"], key("arcs"));
     if (keys.contains("corrupt_rate")) {
       sim.corrupt_rate = non_negative(keys["corrupt_rate"], key("corrupt_rate"));
       if (sim.corrupt_rate > 1)

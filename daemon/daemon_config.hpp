@@ -15,6 +15,7 @@ struct SimConfig {
   double heat_time_scale = 0.05;  // real s per simulated s of heating
   bool advanced_ok = false;
   bool autoreport_temp = true;  // false: Cap:AUTOREPORT_TEMP:0 (zipfab-sim --no-autoreport)
+  bool arcs = true;             // false: Cap:ARCS:0, G2/G3 unknown (zipfab-sim --no-arcs)
   double corrupt_rate = 0;
   double drop_ok_rate = 0;      // oks the firmware never sends
   double reply_latency_ms = 0;  // replies reach zipfabd this much later

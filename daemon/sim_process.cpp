@@ -96,6 +96,7 @@ std::filesystem::path SimProcess::ensure_running() {
   };
   if (config_.advanced_ok) args.push_back("--advanced-ok");
   if (!config_.autoreport_temp) args.push_back("--no-autoreport");
+  if (!config_.arcs) args.push_back("--no-arcs");
   if (config_.stall_at_line >= 0) {
     args.push_back("--stall-at-line");
     args.push_back(fmt::format("{}", config_.stall_at_line));

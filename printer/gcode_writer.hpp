@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/arc_fitter.hpp"
 #include "geometry/toolpath.hpp"
 #include "printer/firmware_pause.hpp"
 #include "printer/gcode_flavour.hpp"
@@ -45,7 +46,8 @@ struct GcodeSummary {
 //     [layer fan_start_layer: M106 S<0..255>]
 //     layers with paths: [absolute E: G92 E0]  G1 Z<z> at max_z_speed_mm_s, then per path:
 //       ;TYPE:<feature> when it changes, travel (G0) with retraction when longer than
-//       retract_min_travel (and travel_lift), unretract, G1 X Y E ... (closed: back to the start)
+//       retract_min_travel (and travel_lift), unretract, G1 X Y E ... (closed: back to the start;
+//       arc_fitting: G2|G3 X Y I J E for runs that lie on a circle within path_deviation_mm)
 //       at the feature's speed, slowed on a layer shorter than min_layer_time_s or one whose
 //       lines would come faster than link_line_rate_percent of the serial link
 //     after the pause layer: "@pause mesh layer=<i> z=<z.3f>" (host) or the firmware sequence
@@ -76,6 +78,8 @@ class GcodeWriter {
 
  private:
   friend class GcodeWriteSession;
+  // The header comments (printer/gcode_header.cpp).
+  void write_header(const geometry::LayerStack& stack, std::string& out) const;
 
   GcodeFlavour flavour_;
   bool relative_e_;
@@ -93,6 +97,8 @@ class GcodeWriter {
   double first_layer_speed_mm_s_, travel_speed_mm_s_, z_speed_mm_s_, acceleration_mm_s2_;
   double min_layer_time_s_, min_print_speed_mm_s_;
   double link_lines_s_;  // 0: no limit
+  bool arc_fitting_;
+  geometry::ArcFitter arc_fitter_{geometry::ArcFitOptions{}};
   FirmwarePauseOptions pause_;
 };
 

@@ -72,6 +72,7 @@ struct PrintJobState {
   // The planner (ADVANCED_OK's P, printer/planner_watch.hpp): seconds it held at most one move
   // while the file streamed, and the moves whose ok reported it.
   double planner_starved_s = 0;
+  std::uint64_t arcs_as_lines = 0;  // G2/G3 sent as G1 segments: the firmware has no arcs
   std::uint64_t planner_move_oks = 0;
   std::uint64_t planner_starved_oks = 0;
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "printer/marlin_arc.hpp"
 #include "printer/reply_parser.hpp"
 #include "profiles/contained.hpp"
 #include "profiles/settings.hpp"
@@ -52,7 +53,20 @@ std::shared_ptr<spdlog::logger> logger() {
   return instance;
 }
 
+// G2 or G3 (not G20, G21, G28, ...).
+bool is_arc(std::string_view command) {
+  const std::string_view word = command_word(command);
+  return word == "G2" || word == "G3" || word == "G02" || word == "G03" || word == "g2" ||
+         word == "g3";
+}
+
 }  // namespace
+
+bool Streamer::arcs_as_lines() const {
+  // A firmware that lists its capabilities and not arcs among them (Marlin without ARC_SUPPORT)
+  // gets lines; one that lists none (Klipper) is taken at the profile's word.
+  return !firmware_.capabilities.empty() && !firmware_.capability("ARCS");
+}
 
 bool FirmwareInfo::capability(const std::string& name) const {
   auto it = capabilities.find(name);
@@ -417,6 +431,15 @@ void Streamer::pump() {
       continue;
     }
     if (phase_ != Phase::streaming || !source_ || source_done_) return;
+    if (!arc_lines_.empty()) {
+      if (!window_allows(
+              LineProtocol::framed_bytes(protocol_.next_line_number(), arc_lines_.front())))
+        return;
+      std::string line = std::move(arc_lines_.front());
+      arc_lines_.pop_front();
+      send_new(line, arc_lines_.empty() ? arc_ref_ : std::nullopt);
+      continue;
+    }
     if (!lookahead_) {
       lookahead_ = source_->next();
       if (!lookahead_) {
@@ -448,6 +471,31 @@ void Streamer::pump() {
     SourceRef ref{lookahead_->file_line, lookahead_->layer, lookahead_->end_offset};
     std::string text = std::move(lookahead_->text);
     lookahead_.reset();
+    if (arcs_as_lines() && is_arc(text)) {
+      std::string error;
+      auto lines = arc_as_lines(text, modes_, error);
+      if (!lines) {
+        finish(JobState::failed, fmt::format("{}:{}: the printer has no arcs (Cap:ARCS:0) and "
+                                             "this arc cannot be cut into lines: {}",
+                                             source_->path().string(), ref.file_line, error));
+        return;
+      }
+      if (lines->empty()) continue;  // shorter than Marlin plans
+      arc_lines_.assign(std::make_move_iterator(lines->begin()),
+                        std::make_move_iterator(lines->end()));
+      arc_ref_ = ref;
+      std::uint64_t count = 0;
+      {
+        std::lock_guard lock(mutex_);
+        count = ++job_.arcs_as_lines;
+      }
+      if (count == 1)
+        logger()->info(
+            "{}:{}: the printer reports Cap:ARCS:0: every G2/G3 is sent as the G1 "
+            "segments Marlin would cut it into",
+            source_->path().string(), ref.file_line);
+      continue;
+    }
     send_new(text, ref);
   }
 }

@@ -189,6 +189,7 @@ class Streamer {
   bool firmware_announced_start() const { return firmware_announced_start_; }
 
  private:
+  bool arcs_as_lines() const;
   struct SourceRef {
     std::uint64_t file_line = 0;
     int layer = -1;
@@ -297,6 +298,10 @@ class Streamer {
   GcodeScan scan_;
   std::unique_ptr<GcodeSource> source_;
   std::optional<SourceCommand> lookahead_;
+  // An arc from the file as G1 lines, for a firmware that reports no arcs (Cap:ARCS:0); the
+  // last carries the file line, so the arc counts as acknowledged when all of it is.
+  std::deque<std::string> arc_lines_;
+  std::optional<SourceRef> arc_ref_;
   bool source_done_ = false;
 
   std::deque<InFlight> inflight_;

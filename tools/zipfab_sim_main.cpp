@@ -46,6 +46,9 @@ int main(int argc, char** argv) {
   bool no_autoreport = false;
   app.add_flag("--no-autoreport", no_autoreport,
                "No temperature auto-report (Cap:AUTOREPORT_TEMP:0): the host must ask M105");
+  bool no_arcs = false;
+  app.add_flag("--no-arcs", no_arcs,
+               "No G2/G3 (Cap:ARCS:0; Marlin without ARC_SUPPORT answers them as unknown)");
   app.add_flag("--no-host-actions", no_actions, "Disable //action: lines");
   app.add_flag("--no-banner", no_banner, "Do not print start and the banner");
   app.add_option("--time-scale", o.time_scale, "Real s per simulated s of motion (0 = instant)")
@@ -118,6 +121,7 @@ int main(int argc, char** argv) {
   o.banner = !no_banner;
   o.prompt_support = !no_prompts;
   o.autoreport_temp = !no_autoreport;
+  o.arcs = !no_arcs;
   o.host_action_commands = !no_actions;
   if (reset_at >= 0) o.reset_at_line = reset_at;
   if (disconnect_at >= 0) o.disconnect_at_line = disconnect_at;

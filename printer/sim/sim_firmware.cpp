@@ -649,11 +649,47 @@ void SimFirmware::move(const Command& c, double now_s) {
     if (!p.has(k)) return current;
     return relative ? current + p.get(k) : p.get(k);
   };
-  const double nx = axis('X', x_, relative_);
-  const double ny = axis('Y', y_, relative_);
-  const double nz = axis('Z', z_, relative_);
-  const double ne = axis('E', e_, relative_ || relative_e_);
   if (p.has('F') && p.get('F') > 0) feed_mm_min_ = p.get('F');
+  plan_move(axis('X', x_, relative_), axis('Y', y_, relative_), axis('Z', z_, relative_),
+            axis('E', e_, relative_ || relative_e_), now_s);
+}
+
+// G2/G3 as Marlin's plan_arc: the arc is cut into segments (printer/marlin_arc.hpp), each a
+// planner block; the command waits while the planner is full, and its ok comes after the last.
+bool SimFirmware::plan_arc(Command& c, double now_s) {
+  if (!c.arc_started) {
+    c.arc_started = true;
+    const Params p = Params::parse(args_of(c.cmd));
+    auto axis = [&](char k, double current, bool relative) {
+      if (!p.has(k)) return current;
+      return relative ? current + p.get(k) : p.get(k);
+    };
+    if (p.has('F') && p.get('F') > 0) feed_mm_min_ = p.get('F');
+    const ArcAxes start{x_, y_, z_, e_};
+    const ArcAxes target{axis('X', x_, relative_), axis('Y', y_, relative_),
+                         axis('Z', z_, relative_), axis('E', e_, relative_ || relative_e_)};
+    std::optional<MarlinArc> arc;
+    if (p.has('I') || p.has('J'))
+      arc = MarlinArc{start, target, p.get('I'), p.get('J'), c.code == 2};
+    else if (p.has('R'))
+      arc = MarlinArc::from_radius(start, target, p.get('R'), c.code == 2);
+    if (!arc) {
+      print("echo:G2/G3 needs I J or R with a distinct end");  // Marlin: "Arc radius error"
+      return true;
+    }
+    c.arc = arc->segments();
+    ++stats_.arcs;
+    stats_.arc_segments += static_cast<std::int64_t>(c.arc.size());
+  }
+  while (c.arc_next < c.arc.size()) {
+    if (planner_count(now_s) + 1 >= static_cast<std::size_t>(opt_.planner_blocks)) return false;
+    const ArcAxes& to = c.arc[c.arc_next++];
+    plan_move(to.x, to.y, to.z, to.e, now_s);
+  }
+  return true;
+}
+
+void SimFirmware::plan_move(double nx, double ny, double nz, double ne, double now_s) {
   double distance =
       std::sqrt((nx - x_) * (nx - x_) + (ny - y_) * (ny - y_) + (nz - z_) * (nz - z_));
   if (distance < 1e-9) distance = std::abs(ne - e_);
@@ -692,6 +728,14 @@ bool SimFirmware::begin(Command& c, double now_s) {
     switch (c.code) {
       case 0:
       case 1:
+        start_wait(c, Phase::planner, now_s, opt_.time_scale, kBusyProcessing);
+        return false;
+      case 2:
+      case 3:
+        if (!opt_.arcs) {  // without ARC_SUPPORT: an unknown command
+          unknown();
+          return true;
+        }
         start_wait(c, Phase::planner, now_s, opt_.time_scale, kBusyProcessing);
         return false;
       case 4:
@@ -847,7 +891,7 @@ bool SimFirmware::begin(Command& c, double now_s) {
             {"EXTENDED_M20", false},
             {"THERMAL_PROTECTION", true},
             {"MOTION_MODES", false},
-            {"ARCS", false},
+            {"ARCS", opt_.arcs},
             {"BABYSTEPPING", false},
             {"CHAMBER_TEMPERATURE", false},
             {"COOLER_TEMPERATURE", false},
@@ -1000,8 +1044,13 @@ bool SimFirmware::step_head(double now_s) {
         if (!planner_.empty() &&
             planner_.size() + 1 >= static_cast<std::size_t>(opt_.planner_blocks))
           keepalive(c, now_s, planner_.front());  // up to when a slot frees
-        if (planner_count(now_s) + 1 >= static_cast<std::size_t>(opt_.planner_blocks)) return false;
-        move(c, now_s);
+        if (c.letter == 'G' && (c.code == 2 || c.code == 3)) {
+          if (!plan_arc(c, now_s)) return false;
+        } else {
+          if (planner_count(now_s) + 1 >= static_cast<std::size_t>(opt_.planner_blocks))
+            return false;
+          move(c, now_s);
+        }
         finish(c, now_s);
         return true;
 

@@ -9,7 +9,9 @@
 #include <random>
 #include <string>
 #include <string_view>
+#include <vector>
 
+#include "printer/marlin_arc.hpp"
 #include "printer/sim/sim_heater.hpp"
 #include "printer/sim/sim_idle_timers.hpp"
 #include "printer/sim/sim_options.hpp"
@@ -61,6 +63,9 @@ class SimFirmware {
     int heater = 0;             // heating: 0 hotend, 1 bed
     bool wait_cooling = false;  // heating: M109/M190 R also waits while cooling
     const char* busy_text = "busy: processing";
+    std::vector<ArcAxes> arc;  // G2/G3: the segments still to plan
+    std::size_t arc_next = 0;  // the next of them
+    bool arc_started = false;
   };
 
   // serial input
@@ -80,6 +85,8 @@ class SimFirmware {
   void heater_reports(Command& c, double now_s);
   void ok_to_send(const Command& c, double now_s);
   void move(const Command& c, double now_s);
+  bool plan_arc(Command& c, double now_s);  // true when every segment is planned
+  void plan_move(double x, double y, double z, double e, double now_s);
   void kill(double now_s);
   void reset(double now_s);
   void quickstop();

@@ -19,7 +19,8 @@ struct SimOptions {
   bool host_action_commands = true;   // Cap:HOST_ACTION_COMMANDS, //action: lines
   bool prompt_support = true;         // Cap:PROMPT_SUPPORT, //action:prompt_* lines
   bool autoreport_temp = true;        // Cap:AUTOREPORT_TEMP (M155)
-  bool banner = true;                 // print "start" and the boot banner on open and on reset
+  bool arcs = true;    // --no-arcs: Cap:ARCS and G2/G3 (Marlin's ARC_SUPPORT, on by default)
+  bool banner = true;  // print "start" and the boot banner on open and on reset
   std::string firmware_version = "2.1.2";
   // --line-rules marlin2|marlin1: what an unnumbered line with a checksum gets (the tail of a
   // line cut by a flush). Marlin 2.x runs it unchecked; Marlin 1.x refused it ("No Line Number

@@ -86,6 +86,8 @@ std::string trace_line(const SimStats& s) {
   j["sim_motion_s"] = std::round(s.sim_motion_s * 1e3) / 1e3;
   j["planner_gap_s"] = std::round(s.planner_gap_s * 1e3) / 1e3;
   j["planner_gaps"] = s.planner_gaps;
+  j["arcs"] = s.arcs;
+  j["arc_segments"] = s.arc_segments;
   j["halted"] = s.halted;
   j["disconnected"] = s.disconnected;
   return j.dump();
@@ -154,6 +156,8 @@ SimTrace SimTrace::read(const std::string& path) {
       s.sim_motion_s = j.value("sim_motion_s", 0.0);
       s.planner_gap_s = j.value("planner_gap_s", 0.0);
       s.planner_gaps = j.value("planner_gaps", std::int64_t{0});
+      s.arcs = j.value("arcs", std::int64_t{0});
+      s.arc_segments = j.value("arc_segments", std::int64_t{0});
       s.halted = j.value("halted", false);
       s.disconnected = j.value("disconnected", false);
       trace.stats = s;

@@ -60,6 +60,8 @@ struct SimStats {
   // planner ran dry (a dwell, a heater wait or a pause between them counts too).
   double planner_gap_s = 0;
   std::int64_t planner_gaps = 0;
+  std::int64_t arcs = 0;          // G2/G3 executed
+  std::int64_t arc_segments = 0;  // the planner moves they were cut into (Marlin's plan_arc)
   bool halted = false;
   bool disconnected = false;
 };

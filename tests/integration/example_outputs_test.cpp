@@ -41,7 +41,8 @@ const std::vector<std::string> new_settings = {"sheet_width",
                                                "repair_max_hole_perimeter",
                                                "credit_clean_lines",
                                                "stray_command",
-                                               "temperature_poll_s"};
+                                               "temperature_poll_s",
+                                               "arc_fitting"};
 
 std::string canonical_manifest_hash(const fs::path& file) {
   json manifest = json::parse(read_text(file));

@@ -329,6 +329,11 @@ int run_stream(const StreamOptions& options) {
     std::cerr << fmt::format(
         "  planner: {:.1f} s with at most one move planned ({} of {} moves' oks, ADVANCED_OK)\n",
         job.planner_starved_s, job.planner_starved_oks, job.planner_move_oks);
+  if (job.arcs_as_lines > 0)
+    std::cerr << fmt::format(
+        "  arcs: the printer reports Cap:ARCS:0, so {} G2/G3 were sent as the G1 segments Marlin "
+        "would cut them into\n",
+        job.arcs_as_lines);
   return job.state == printer::JobState::done ? exit_ok : exit_failure;
 }
 

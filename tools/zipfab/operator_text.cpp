@@ -280,8 +280,11 @@ std::string link_line(const Json& link) {
   const std::string planner_text =
       starved.is_number() ? fmt::format(", planner starved {:.1f} s", starved.get<double>())
                           : std::string();
-  return fmt::format("link: {} window, {} resend requests, {}{}", text(link, "window"),
-                     integer(link, "resend_requests"), stray_text, planner_text);
+  const long long arcs = integer(link, "arcs_as_lines");
+  const std::string arcs_text =
+      arcs > 0 ? fmt::format(", {} arcs sent as lines (Cap:ARCS:0)", arcs) : std::string();
+  return fmt::format("link: {} window, {} resend requests, {}{}{}", text(link, "window"),
+                     integer(link, "resend_requests"), stray_text, planner_text, arcs_text);
 }
 
 std::vector<std::string> printer_block(const Json& printer_status, const std::string& mesh) {

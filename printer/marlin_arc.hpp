@@ -1,0 +1,50 @@
+// MarlinArc: how Marlin 2.1 cuts a G2/G3 arc into the straight segments it plans (plan_arc in
+// G2_G3.cpp, with its defaults), for the simulated printer, for a host that has to send an arc
+// to a firmware without arcs, and for the tests that check an arc against the path it replaced.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace zipfab::printer {
+
+class MotionModes;
+
+struct ArcAxes {
+  double x = 0, y = 0, z = 0, e = 0;
+};
+
+struct MarlinArcOptions {
+  double max_segment_mm = 1.0;   // MAX_ARC_SEGMENT_MM
+  int min_circle_segments = 72;  // MIN_CIRCLE_SEGMENTS
+};
+
+// One G2/G3 in absolute terms: where it starts and ends, and the centre's offset from the start.
+struct MarlinArc {
+  ArcAxes start, target;
+  double i = 0, j = 0;  // centre - start (I J, or computed from R as Marlin does)
+  bool clockwise = false;
+
+  // The centre offset Marlin takes for the R form: the midpoint of the chord when |R| is shorter
+  // than half of it; R < 0 asks for the long way round. nullopt when start and end coincide.
+  static std::optional<MarlinArc> from_radius(const ArcAxes& start, const ArcAxes& target, double r,
+                                              bool clockwise);
+
+  double radius() const;
+  double sweep_rad() const;  // > 0; a whole turn when the end is the start
+  // The end of every segment Marlin plans, the last one `target`; empty for an arc shorter than
+  // 0.001 mm, which Marlin skips (the position is then not moved either). Z and E are spread
+  // evenly over the segments. Marlin's small-angle rotation with a correction every 25
+  // segments is replaced by exact sines (they differ by under a micrometre).
+  std::vector<ArcAxes> segments(const MarlinArcOptions& options = {}) const;
+};
+
+// For a firmware without arcs: the G1 lines that do what a G2/G3 command would, from the
+// position the commands sent so far lead to. nullopt (and `error` says why) when the command
+// is not an arc or the position is not known. Relative modes (G91, M83) are kept.
+std::optional<std::vector<std::string>> arc_as_lines(std::string_view command,
+                                                     const MotionModes& modes, std::string& error);
+
+}  // namespace zipfab::printer
