@@ -57,12 +57,14 @@ struct Options {
   std::vector<std::string> parts;  // empty: all
   std::vector<std::string> tools;  // empty: all
   std::vector<fs::path> files;     // --files: real meshes, sliced instead of the generated parts
+  std::vector<std::string> zipfab_settings;  // --zipfab-set KEY=VALUE: also passed to zipfab
 };
 
 const char* usage_text =
     "usage: slice [--work DIR] [--runs N] [--anchors DIR] [--json FILE] [--zipfab PATH]\n"
     "             [--prusa PATH] [--cura PATH] [--timeout S] [--parts box,arc,plate,noisy]\n"
     "             [--tools zipfab,prusaslicer,curaengine] [--files A.stl,B.3mf,...] [--shapes]\n"
+    "             [--zipfab-set KEY=VALUE ...] (e.g. arc_fitting=true)\n"
     "Slices a 20x10x3 mm box, 12 blocks on an arc and a 200k-triangle wavy plate (or the files of\n"
     "--files, or with --shapes PrusaSlicer's own shapes, /usr/share/PrusaSlicer/shapes/*.stl)\n"
     "with zipfab, PrusaSlicer and CuraEngine at the matched anchor settings; prints medians of N\n"
@@ -128,6 +130,8 @@ std::optional<Options> parse_options(int argc, char** argv) {
         options.parts = split_commas(value);
       else if (arg == "--tools")
         options.tools = split_commas(value);
+      else if (arg == "--zipfab-set")
+        options.zipfab_settings.push_back(value);
       else if (arg == "--files")
         for (const auto& file : split_commas(value)) options.files.emplace_back(file);
       else {
@@ -194,6 +198,10 @@ Invocation invocation(const Tool& tool, const Part& part, const Options& options
                  "--material",
                  "pla"};
     for (const auto& setting : zipfab_anchor_settings) {
+      call.argv.push_back("--set");
+      call.argv.push_back(setting);
+    }
+    for (const auto& setting : options.zipfab_settings) {
       call.argv.push_back("--set");
       call.argv.push_back(setting);
     }

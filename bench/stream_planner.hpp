@@ -24,7 +24,7 @@
 namespace zipfab::bench {
 
 struct PlannerCase {
-  std::string label;            // "unsimplified", "simplified"
+  std::string label;            // "unsimplified", "simplified", "arcs"
   std::filesystem::path gcode;  // sliced beforehand
   printer::WindowMode window = printer::WindowMode::ping_pong;
   double seconds = 60;
@@ -101,18 +101,22 @@ inline bool write_from_layer(const std::filesystem::path& gcode, int from_layer,
   return static_cast<bool>(file);
 }
 
-// Slices `stl` twice with the zipfab binary (unsimplified: path_resolution_mm=0 and
-// link_line_rate_percent=0; simplified: the defaults), streams each in both windows for
+// Slices `stl` three times with the zipfab binary (unsimplified: path_resolution_mm=0 and
+// link_line_rate_percent=0; simplified: the defaults; arcs: arc_fitting), streams each in both
+// windows for
 // `seconds`, all four at once (each is paced by its own link and clock), and prints the table.
 inline void planner_table(const std::filesystem::path& zipfab, const std::filesystem::path& stl,
                           int from_layer, double seconds, const std::filesystem::path& dir) {
   std::vector<PlannerCase> cases;
-  for (const bool simplified : {false, true}) {
-    const auto out = dir / (simplified ? "simplified" : "unsimplified");
-    const std::string command =
-        zipfab.string() + " slice -q " + stl.string() + " --printer generic-marlin --material pla" +
-        (simplified ? "" : " --set path_resolution_mm=0 --set link_line_rate_percent=0") + " -o " +
-        out.string() + " >/dev/null 2>&1";
+  const std::pair<const char*, const char*> variants[] = {
+      {"unsimplified", " --set path_resolution_mm=0 --set link_line_rate_percent=0"},
+      {"simplified", ""},
+      {"arcs", " --set arc_fitting=true"}};
+  for (const auto& [name, settings] : variants) {
+    const auto out = dir / name;
+    const std::string command = zipfab.string() + " slice -q " + stl.string() +
+                                " --printer generic-marlin --material pla" + settings + " -o " +
+                                out.string() + " >/dev/null 2>&1";
     if (std::system(command.c_str()) != 0) {
       std::cerr << "stream: " << command << " failed\n";
       return;
@@ -123,7 +127,7 @@ inline void planner_table(const std::filesystem::path& zipfab, const std::filesy
       return;
     }
     for (const auto window : {printer::WindowMode::ping_pong, printer::WindowMode::credit})
-      cases.push_back({simplified ? "simplified" : "unsimplified", top, window, seconds});
+      cases.push_back({name, top, window, seconds});
   }
   std::vector<PlannerFigures> figures(cases.size());
   std::vector<std::thread> threads;

@@ -4,6 +4,9 @@
 
 #include <charconv>
 
+#include "printer/host_pause_modes.hpp"
+#include "printer/marlin_arc.hpp"
+
 namespace zipfab::printer {
 
 namespace {
@@ -62,6 +65,30 @@ HostCommand HostCommand::parse(std::string_view text, const std::string& where) 
   return command;
 }
 
+namespace {
+
+// An arc the firmware (or the streamer, for a firmware without arcs) could not run: no centre, a
+// number out of range, more segments than Marlin counts. Its start must be known to check the
+// length; where it is not (right after G28), what can be checked without it is.
+void check_arc(const std::string& text, const MotionModes& modes, const std::string& where) {
+  if (text.size() < 2 || (text[0] != 'G' && text[0] != 'g')) return;
+  const std::string_view word = std::string_view(text).substr(0, text.find_first_of(" \t"));
+  if (word != "G2" && word != "G3" && word != "g2" && word != "g3" && word != "G02" &&
+      word != "G03")
+    return;
+  MotionModes known = modes;
+  std::string origin = "G92";  // an axis not known yet counts from 0
+  if (!modes.x()) origin += " X0";
+  if (!modes.y()) origin += " Y0";
+  if (!modes.z()) origin += " Z0";
+  if (!modes.e()) origin += " E0";
+  if (origin.size() > 3) known.note_command(origin);
+  std::string error;
+  if (!MarlinArc::from_command(text, known, error)) throw InputError(where + ": " + error);
+}
+
+}  // namespace
+
 GcodeSource::GcodeSource(const std::filesystem::path& path) : path_(path) {
   in_.open(path, std::ios::binary);
   if (!in_) throw InputError(fmt::format("{}: cannot open the G-code file", path.string()));
@@ -96,6 +123,7 @@ GcodeScan GcodeSource::scan(const std::filesystem::path& path, const LineProtoco
   GcodeSource source(path);
   GcodeScan scan;
   scan.bytes = source.size_bytes();
+  MotionModes modes;  // where each arc starts, to check it before anything is sent
   while (auto command = source.next()) {
     std::string where = fmt::format("{}:{}", path.string(), command->file_line);
     if (command->kind == LineKind::host) {
@@ -112,6 +140,8 @@ GcodeScan GcodeSource::scan(const std::filesystem::path& path, const LineProtoco
                         where, bytes, protocol.max_line_bytes(), command->text),
             command->file_line, bytes);
       }
+      check_arc(command->text, modes, where);
+      modes.note_command(command->text);
     }
     if (command->layer + 1 > scan.layers) scan.layers = command->layer + 1;
   }

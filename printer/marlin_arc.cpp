@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numbers>
 
 #include "printer/gcode_format.hpp"
@@ -53,21 +54,28 @@ double MarlinArc::sweep_rad() const {
   return std::fabs(travel);
 }
 
-std::vector<ArcAxes> MarlinArc::segments(const MarlinArcOptions& options) const {
+double MarlinArc::segment_count(const MarlinArcOptions& options) const {
   const double sweep = sweep_rad();
   const double r = radius();
   const bool whole = near(start.x, target.x) && near(start.y, target.y);
   const double linear = target.z - start.z;
   const double flat = r * sweep;
   const double travel = linear != 0 ? std::hypot(flat, linear) : flat;
-  if (sweep == 0 || travel < 0.001) return {};
+  if (!std::isfinite(travel)) return std::numeric_limits<double>::infinity();
+  if (sweep == 0 || travel < 0.001) return 0;
   const double min_segments =
       whole ? options.min_circle_segments
             : std::max(1.0, std::ceil(options.min_circle_segments * sweep / two_pi));
-  const double count = std::max(std::round(travel / options.max_segment_mm), min_segments);
+  return std::max(std::round(travel / options.max_segment_mm), min_segments);
+}
+
+std::vector<ArcAxes> MarlinArc::segments(const MarlinArcOptions& options) const {
+  const double count = segment_count(options);
+  if (count <= 0 || !(count <= max_segments)) return {};
   const auto n = static_cast<std::size_t>(count);
-  const double theta = (clockwise ? -sweep : sweep) / count;
+  const double theta = (clockwise ? -sweep_rad() : sweep_rad()) / count;
   const double cx = start.x + i, cy = start.y + j;
+  const double linear = target.z - start.z;
   std::vector<ArcAxes> out;
   out.reserve(n);
   for (std::size_t k = 1; k < n; ++k) {
@@ -81,8 +89,8 @@ std::vector<ArcAxes> MarlinArc::segments(const MarlinArcOptions& options) const 
   return out;
 }
 
-std::optional<std::vector<std::string>> arc_as_lines(std::string_view command,
-                                                     const MotionModes& modes, std::string& error) {
+std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const MotionModes& modes,
+                                                 std::string& error) {
   GcodeReader reader;
   try {
     reader.read_line(command);
@@ -111,14 +119,39 @@ std::optional<std::vector<std::string>> arc_as_lines(std::string_view command,
   std::optional<MarlinArc> arc;
   if (c.has('I') || c.has('J')) {
     arc = MarlinArc{start, target, c.get('I'), c.get('J'), clockwise};
-  } else if (c.has('R')) {
-    arc = MarlinArc::from_radius(start, target, c.get('R'), clockwise);
+  } else if (c.has('R') && c.get('R') != 0) {
+    arc = from_radius(start, target, c.get('R'), clockwise);
   }
   if (!arc) {
     error = "an arc needs I and J, or R with an end other than its start: `" +
             std::string(command) + "`";
     return std::nullopt;
   }
+  // A kilometre is beyond any bed; beyond it the numbers would not survive the format's steps.
+  for (const double v : {target.x, target.y, target.z, target.e, arc->i, arc->j}) {
+    if (!(std::fabs(v) <= 1e6)) {
+      error = "an arc with a number out of range: `" + std::string(command) + "`";
+      return std::nullopt;
+    }
+  }
+  const double count = arc->segment_count();
+  if (!(count <= max_segments)) {
+    error = "an arc too long for the firmware (more than 65535 segments of 1 mm): `" +
+            std::string(command) + "`";
+    return std::nullopt;
+  }
+  return arc;
+}
+
+std::optional<std::vector<std::string>> arc_as_lines(std::string_view command,
+                                                     const MotionModes& modes, std::string& error) {
+  const auto arc = MarlinArc::from_command(command, modes, error);
+  if (!arc) return std::nullopt;
+  GcodeReader reader;
+  reader.read_line(command);  // parsed once already: it does not throw
+  const GcodeCommand& c = reader.command();
+  const bool rel = modes.relative_xyz(), rel_e = modes.relative_e();
+  const ArcAxes& start = arc->start;
   // Written in steps of the format; relative moves are the differences of the rounded
   // positions, so rounding does not add up along the arc.
   auto xyz = [](double mm) { return to_scaled(mm, GcodeFormat::xyz_decimals); };

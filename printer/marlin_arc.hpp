@@ -32,8 +32,21 @@ struct MarlinArc {
   static std::optional<MarlinArc> from_radius(const ArcAxes& start, const ArcAxes& target, double r,
                                               bool clockwise);
 
+  // Marlin counts segments in 16 bits: a longer arc is refused rather than wrapped.
+  static constexpr double max_segments = 65535;
+
+  // The arc of a G2/G3 command from the position the commands before it lead to. nullopt (and
+  // `error` says why) when it is not an arc, has no centre (I J, or R with a distinct end), has
+  // a number that is not finite, needs more than max_segments, or starts where the position is
+  // not known.
+  static std::optional<MarlinArc> from_command(std::string_view command, const MotionModes& modes,
+                                               std::string& error);
+
   double radius() const;
   double sweep_rad() const;  // > 0; a whole turn when the end is the start
+  // The number of segments Marlin cuts the arc into (0: shorter than it plans; may exceed
+  // max_segments, or be infinite for numbers out of range).
+  double segment_count(const MarlinArcOptions& options = {}) const;
   // The end of every segment Marlin plans, the last one `target`; empty for an arc shorter than
   // 0.001 mm, which Marlin skips (the position is then not moved either). Z and E are spread
   // evenly over the segments. Marlin's small-angle rotation with a correction every 25

@@ -671,10 +671,14 @@ bool SimFirmware::plan_arc(Command& c, double now_s) {
     std::optional<MarlinArc> arc;
     if (p.has('I') || p.has('J'))
       arc = MarlinArc{start, target, p.get('I'), p.get('J'), c.code == 2};
-    else if (p.has('R'))
+    else if (p.has('R') && p.get('R') != 0)
       arc = MarlinArc::from_radius(start, target, p.get('R'), c.code == 2);
     if (!arc) {
       print("echo:G2/G3 needs I J or R with a distinct end");  // Marlin: "Arc radius error"
+      return true;
+    }
+    if (!(arc->segment_count() <= MarlinArc::max_segments)) {
+      print("echo:Arc too long: more than 65535 segments");
       return true;
     }
     c.arc = arc->segments();

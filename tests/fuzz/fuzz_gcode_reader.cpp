@@ -1,11 +1,14 @@
 // Fuzz target: G-code from other slicers read by GcodeReader (line by line, as zipfab embed,
-// gcode-stats and the daemon's G-code jobs read it) and classified by SourceSlicer.
+// gcode-stats and the daemon's G-code jobs read it) and classified by SourceSlicer; every arc
+// cut into G1 lines as the streamer does for a firmware without arcs.
 #include <cstddef>
 #include <cstdint>
 #include <sstream>
 
 #include "printer/gcode_reader.hpp"
 #include "printer/gcode_stats.hpp"
+#include "printer/host_pause_modes.hpp"
+#include "printer/marlin_arc.hpp"
 #include "printer/source_slicer.hpp"
 #include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -24,6 +27,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::istringstream in{std::string(text)};
     (void)compute_gcode_stats(in);
   } catch (const zipfab::InputError&) {
+  }
+  MotionModes modes;
+  for (const auto& line : lines) {
+    std::string error;
+    if (line.size() < 64 && (line.starts_with("G2") || line.starts_with("G3")))
+      (void)arc_as_lines(line, modes, error);
+    modes.note_command(line);
   }
   SlicerDetector detector;
   for (const auto& line : lines) detector.add_line(line);

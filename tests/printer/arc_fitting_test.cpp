@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 
 #include "geometry/arc_fitter.hpp"
+#include "printer/gcode_source.hpp"
 #include "printer/host_pause_modes.hpp"
 #include "printer/marlin_arc.hpp"
 
@@ -245,6 +248,44 @@ TEST(MarlinArc, AnArcBecomesTheG1LinesMarlinWouldPlan) {
   EXPECT_FALSE(arc_as_lines("G1 X5", modes, error));
   EXPECT_FALSE(arc_as_lines("G2 X5 Y5", modes, error));
   EXPECT_NE(error.find("I and J"), std::string::npos) << error;
+}
+
+TEST(MarlinArc, HostileArcsAreRefusedWithTheReason) {
+  MotionModes modes;
+  for (const char* setup : {"G90", "M82", "G92 X10 Y10 Z0.3 E0"}) modes.note_command(setup);
+  std::string error;
+  // A radius of a kilometre round a whole turn: 6.3 million segments, beyond Marlin's 16 bits.
+  EXPECT_FALSE(MarlinArc::from_command("G2 X10 Y10 I1000000 J0 E1", modes, error));
+  EXPECT_NE(error.find("65535"), std::string::npos) << error;
+  EXPECT_FALSE(arc_as_lines("G2 X10 Y10 I1000000 J0 E1", modes, error));
+  EXPECT_FALSE(MarlinArc::from_command("G2 X100000000 Y10 I5 J0", modes, error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
+  EXPECT_FALSE(MarlinArc::from_command("G3 X20 Y10 I5 J0 E99999999", modes, error));
+  // R 0 is no radius (Marlin: "Arc radius error").
+  EXPECT_FALSE(MarlinArc::from_command("G3 X20 Y10 R0", modes, error));
+  EXPECT_NE(error.find("I and J"), std::string::npos) << error;
+  const MarlinArc huge{{0, 0}, {0, 0}, 1e200, 1e200, false};
+  EXPECT_TRUE(huge.segments().empty());
+  EXPECT_TRUE(MarlinArc::from_command("G3 X20 Y10 I5 J0 E1", modes, error)) << error;
+}
+
+TEST(MarlinArc, TheScanRefusesABadArcBeforeAnythingIsSent) {
+  const auto dir = std::filesystem::temp_directory_path() / "zipfab-arc-scan";
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "bad-arc.gcode";
+  std::ofstream(file) << "G28\nG1 X10 Y10 Z0.3 F3000\nG2 X20 Y10 E1\n";
+  const LineProtocol protocol(96);
+  try {
+    GcodeSource::scan(file, protocol);
+    ADD_FAILURE() << "an arc without a centre was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad-arc.gcode:3: an arc needs I and J"),
+              std::string::npos)
+        << e.what();
+  }
+  // Right after G28 the start is not known: the arc is checked from 0 on the unknown axes.
+  std::ofstream(file) << "G28\nG2 X20 Y10 I5 J0 E1\n";
+  EXPECT_EQ(GcodeSource::scan(file, protocol).commands, 2U);
 }
 
 }  // namespace
