@@ -2,13 +2,42 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <unordered_map>
 
 #include "printer/gcode_time_estimate.hpp"
+#include "printer/marlin_arc.hpp"
 
 namespace zipfab::printer {
 
 namespace {
+
+// An arc into the estimate as the firmware plans it, in Marlin's segments (junctions nearly
+// straight); without a centre, along its length in the chord's direction.
+void add_arc(GcodeTimeEstimate& estimate, const GcodeMove& move, const GcodeCommand& command) {
+  const ArcAxes start{move.from.x, move.from.y, move.from.z, 0};
+  const ArcAxes target{move.to.x, move.to.y, move.to.z, move.delta_e};
+  const bool clockwise = command.name == "G2";
+  std::optional<MarlinArc> arc;
+  if (command.has('I') || command.has('J'))
+    arc = MarlinArc{start, target, command.get('I'), command.get('J'), clockwise};
+  else if (command.has('R') && command.get('R') != 0)
+    arc = MarlinArc::from_radius(start, target, command.get('R'), clockwise);
+  const double feed_mm_s = move.feed_mm_min / 60.0;
+  if (arc && arc->segment_count() <= MarlinArc::max_segments) {
+    ArcAxes at = start;
+    for (const auto& p : arc->segments()) {
+      estimate.add_move(p.x - at.x, p.y - at.y, p.z - at.z, p.e - at.e, feed_mm_s);
+      at = p;
+    }
+    return;
+  }
+  const double dx = move.to.x - move.from.x, dy = move.to.y - move.from.y,
+               dz = move.to.z - move.from.z;
+  const double chord = std::hypot(dx, dy, dz);
+  const double scale = chord > 0 ? move.length / chord : 0;
+  estimate.add_move(dx * scale, dy * scale, dz * scale, move.delta_e, feed_mm_s);
+}
 
 // Rounds for the JSON so that figures read like the G-code they come from.
 double rounded(double value, int decimals) {
@@ -104,11 +133,7 @@ GcodeStats compute_gcode_stats(std::istream& in, double acceleration_mm_s2) {
     const double dx = move->to.x - move->from.x, dy = move->to.y - move->from.y,
                  dz = move->to.z - move->from.z;
     if (move->arc) {
-      // Along the arc length, in the chord's direction: enough for the estimate.
-      const double chord = std::hypot(dx, dy, dz);
-      const double scale = chord > 0 ? move->length / chord : 0;
-      estimate.add_move(dx * scale, dy * scale, dz * scale, move->delta_e,
-                        move->feed_mm_min / 60.0);
+      add_arc(estimate, *move, reader.command());
     } else {
       estimate.add_move(dx, dy, dz, move->delta_e, move->feed_mm_min / 60.0);
     }

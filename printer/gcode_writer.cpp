@@ -267,10 +267,19 @@ class GcodeWriteSession {
     layer_z_ = to_scaled(layer.z, GcodeFormat::xyz_decimals);
     move_z(layer_z_);
     const bool first = layer.index == 0;
+    // With arcs, each path is fitted first, so the link slow-down counts the lines written.
+    fitted_.resize(layer.paths.size());
+    if (w_.arc_fitting_)
+      for (std::size_t i = 0; i < layer.paths.size(); ++i) fit_path(layer.paths[i], fitted_[i]);
     const LayerSlowdown slow = LayerSlowdown::of(
         layer, [&](const geometry::ExtrusionPath& path) { return speed_of(path, first); },
+        [&](const geometry::ExtrusionPath& path) {
+          const auto index = static_cast<std::size_t>(&path - layer.paths.data());
+          return w_.arc_fitting_ ? fitted_[index].size() : path.points.size();
+        },
         {w_.min_layer_time_s_, w_.travel_speed_mm_s_, w_.link_lines_s_});
-    for (const auto& path : layer.paths) {
+    for (std::size_t index = 0; index < layer.paths.size(); ++index) {
+      const auto& path = layer.paths[index];
       if (path.points.size() < 2) continue;
       const int feature = static_cast<int>(path.feature);
       if (!feature_known_ || feature != feature_) {
@@ -285,7 +294,12 @@ class GcodeWriteSession {
       const double e_per_mm = w_.e_per_mm(path.width, layer.height, path.flow);
       travel_to(path.points.front(), path.travel_inside);
       if (w_.arc_fitting_) {
-        extrude_fitted(path, e_per_mm, feed);
+        for (const auto& move : fitted_[index]) {
+          if (move.arc)
+            extrude_arc(move, e_per_mm, feed);
+          else
+            extrude_to(move.end, e_per_mm, feed);
+        }
       } else {
         for (std::size_t i = 1; i < path.points.size(); ++i)
           extrude_to(path.points[i], e_per_mm, feed);
@@ -386,25 +400,23 @@ class GcodeWriteSession {
     y_ = y;
   }
 
-  // The path as it will be written (rounded to the format's steps, repeats dropped), with the
-  // runs that lie on a circle as arcs: the fit is checked on the very numbers written.
-  void extrude_fitted(const geometry::ExtrusionPath& path, double e_per_mm, std::int64_t feed) {
+  // The path as it will be written (rounded to the format's steps, repeats dropped; the travel
+  // before it ends on its first point), with the runs that lie on a circle as arcs: the fit is
+  // checked on the very numbers written.
+  void fit_path(const geometry::ExtrusionPath& path, std::vector<geometry::FittedMove>& out) {
+    out.clear();
+    if (path.points.size() < 2) return;
     fit_points_.clear();
-    fit_points_.push_back({static_cast<double>(x_) / 1000.0, static_cast<double>(y_) / 1000.0});
     auto add = [&](const geometry::Point2& p) {
       const geometry::Point2 q{
           static_cast<double>(to_scaled(p.x, GcodeFormat::xyz_decimals)) / 1000.0,
           static_cast<double>(to_scaled(p.y, GcodeFormat::xyz_decimals)) / 1000.0};
-      if (q.x != fit_points_.back().x || q.y != fit_points_.back().y) fit_points_.push_back(q);
+      if (fit_points_.empty() || q.x != fit_points_.back().x || q.y != fit_points_.back().y)
+        fit_points_.push_back(q);
     };
-    for (std::size_t i = 1; i < path.points.size(); ++i) add(path.points[i]);
+    for (const auto& p : path.points) add(p);
     if (path.closed && path.points.size() >= 3) add(path.points.front());
-    for (const auto& move : w_.arc_fitter_.fit(fit_points_)) {
-      if (move.arc)
-        extrude_arc(move, e_per_mm, feed);
-      else
-        extrude_to(move.end, e_per_mm, feed);
-    }
+    out = w_.arc_fitter_.fit(fit_points_);
   }
 
   void extrude_arc(const geometry::FittedMove& move, double e_per_mm, std::int64_t feed) {
@@ -439,13 +451,16 @@ class GcodeWriteSession {
     feed_word(feed, false);
     buffer_ += '\n';
     grow_box_arc(arc);
-    // Along the arc's length in the chord's direction: enough for the estimate.
-    const double dx = static_cast<double>(x - x_) / 1000.0,
-                 dy = static_cast<double>(y - y_) / 1000.0;
-    const double chord = std::hypot(dx, dy);
-    const double scale = chord > 0 ? length / chord : 0;
-    estimate_.add_move(dx * scale, dy * scale, 0, static_cast<double>(de) / 1e5,
-                       static_cast<double>(feed) / 60.0);
+    // As the firmware plans it: segment by segment, each junction nearly straight.
+    double at_x = arc.start.x, at_y = arc.start.y;
+    const auto segments = arc.segments();
+    const double de_mm = static_cast<double>(de) / 1e5 /
+                         static_cast<double>(std::max<std::size_t>(segments.size(), 1));
+    for (const auto& p : segments) {
+      estimate_.add_move(p.x - at_x, p.y - at_y, 0, de_mm, static_cast<double>(feed) / 60.0);
+      at_x = p.x;
+      at_y = p.y;
+    }
     x_ = x;
     y_ = y;
   }
@@ -560,6 +575,7 @@ class GcodeWriteSession {
   bool feature_known_ = false;
   int feature_ = 0;
   std::vector<geometry::Point2> fit_points_;
+  std::vector<std::vector<geometry::FittedMove>> fitted_;  // of each path of the layer
 };
 
 GcodeSummary GcodeWriter::write(const geometry::LayerStack& stack, std::ostream& out) const {

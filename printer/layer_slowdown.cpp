@@ -12,7 +12,9 @@ double LayerSlowdown::speed(double feature_mm_s, double min_mm_s) const {
 
 LayerSlowdown LayerSlowdown::of(
     const geometry::LayerToolpaths& layer,
-    const std::function<double(const geometry::ExtrusionPath&)>& speed_of, const Rules& rules) {
+    const std::function<double(const geometry::ExtrusionPath&)>& speed_of,
+    const std::function<std::size_t(const geometry::ExtrusionPath&)>& moves_of,
+    const Rules& rules) {
   double extrude_s = 0, travel_mm = 0, lines = 3;  // Z move, G92 E0, fan or temperature
   const geometry::Point2* end = nullptr;
   for (const auto& path : layer.paths) {
@@ -24,7 +26,7 @@ LayerSlowdown LayerSlowdown::of(
     if (path.closed && points.size() >= 3)
       length += std::hypot(points.front().x - points.back().x, points.front().y - points.back().y);
     extrude_s += length / speed_of(path);
-    lines += static_cast<double>(points.size()) + 3;  // moves, travel, retract, unretract
+    lines += static_cast<double>(moves_of(path)) + 3;  // moves, travel, retract, unretract
     if (end != nullptr)
       travel_mm += std::hypot(points.front().x - end->x, points.front().y - end->y);
     end = path.closed ? &points.front() : &points.back();

@@ -2,6 +2,7 @@
 // serial link.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 
 #include "geometry/toolpath.hpp"
@@ -27,12 +28,14 @@ struct LayerSlowdown {
   // The speed a path of `feature_mm_s` is written at.
   double speed(double feature_mm_s, double min_mm_s) const;
 
-  // `speed_of`: each path's extrusion speed before any slow-down. The lines are counted as the
-  // writer writes them without arcs (one per point, and travel, retraction and unretraction per
-  // path): with arcs the layer has fewer, so the estimate errs towards slowing.
-  static LayerSlowdown of(const geometry::LayerToolpaths& layer,
-                          const std::function<double(const geometry::ExtrusionPath&)>& speed_of,
-                          const Rules& rules);
+  // `speed_of`: each path's extrusion speed before any slow-down; `moves_of`: the extrusion
+  // lines it is written in (its segments, or fewer with arcs). Each path adds three lines more
+  // (travel, retraction, unretraction), each layer three (Z, G92 E0, fan or temperature).
+  static LayerSlowdown of(
+      const geometry::LayerToolpaths& layer,
+      const std::function<double(const geometry::ExtrusionPath&)>& speed_of,
+      const std::function<std::size_t(const geometry::ExtrusionPath&)>& moves_of,
+      const Rules& rules);
 };
 
 }  // namespace zipfab::printer
