@@ -24,6 +24,7 @@
 #include "daemon/job_preparer.hpp"
 #include "daemon/journal_salvage.hpp"
 #include "daemon/printer_session.hpp"
+#include "daemon/rpc_methods.hpp"
 #include "daemon/systemd_notifier.hpp"
 
 namespace zipfab::daemon {
@@ -97,7 +98,11 @@ class Daemon : public PrinterSessionListener {
                      const nlohmann::json& fields) override;
   void on_plate_finished(long long job, int plate, const printer::PrintJobState& state) override;
 
-  // The control socket's methods.
+  // The control socket's methods: one table (daemon/rpc_methods.hpp), filled by the file of
+  // each area (daemon/rpc_printers.cpp, daemon/rpc_jobs.cpp).
+  void register_methods();
+  void register_printer_methods();
+  void register_job_methods();
   nlohmann::json dispatch(const RpcCall& call);
   nlohmann::json daemon_info(const RpcCall& call);
   nlohmann::json printers_list(const RpcCall& call);
@@ -131,6 +136,7 @@ class Daemon : public PrinterSessionListener {
   boost::asio::io_context io_;
   boost::asio::signal_set signals_;
   boost::asio::steady_timer tick_timer_;
+  RpcMethods methods_;
   std::unique_ptr<ControlServer> server_;
   SystemdNotifier notifier_;
   std::map<long long, JobEntry> jobs_;
