@@ -39,8 +39,13 @@ ProfileLoader::ProfileLoader() {
   }
 }
 
-void ProfileLoader::apply_file(Settings& settings, const fs::path& file, SettingGroup group) {
-  const std::string name = file.string();
+namespace {
+
+std::string group_folder(SettingGroup group) {
+  return group == SettingGroup::mesh ? "meshes" : std::string(to_string(group)) + "s";
+}
+
+YAML::Node read_profile(const std::string& name) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(name);
@@ -50,10 +55,68 @@ void ProfileLoader::apply_file(Settings& settings, const fs::path& file, Setting
     throw SettingsError(
         fmt::format("{}:{}: not valid YAML: {}", name, error.mark.line + 1, error.msg));
   }
-  if (root.IsNull()) return;  // an empty profile changes nothing
-  if (!root.IsMap())
+  if (!root.IsNull() && !root.IsMap())
     throw SettingsError(fmt::format("{}:{}: a profile must be a mapping of `key: value`", name,
                                     root.Mark().line + 1));
+  return root;
+}
+
+// The file `inherits: <value>` names: a path (relative to the inheriting file), a profile beside
+// it, or a shipped profile of the same kind.
+fs::path parent_of(const fs::path& file, const YAML::Node& value, const std::string& where,
+                   SettingGroup group) {
+  if (!value.IsScalar() || value.Scalar().empty())
+    throw SettingsError(
+        fmt::format("{}: inherits: expected the name or file of one profile", where));
+  const std::string& text = value.Scalar();
+  const bool path = text.find('/') != std::string::npos || text.ends_with(".yaml");
+  const fs::path beside = file.parent_path() / (path ? text : text + ".yaml");
+  if (fs::is_regular_file(beside)) return beside;
+  if (!path) {
+    const ProfileLoader shipped;
+    const fs::path in_dir = shipped.profile_dir() / group_folder(group) / (text + ".yaml");
+    if (fs::is_regular_file(in_dir)) return in_dir;
+  }
+  throw SettingsError(
+      fmt::format("{}: inherits: no profile `{}` beside this file or among the "
+                  "shipped {}",
+                  where, excerpt(text), group_folder(group)));
+}
+
+}  // namespace
+
+void ProfileLoader::apply_file(Settings& settings, const fs::path& file, SettingGroup group) {
+  std::vector<fs::path> chain;
+  apply_file(settings, file, group, chain);
+}
+
+void ProfileLoader::apply_file(Settings& settings, const fs::path& file, SettingGroup group,
+                               std::vector<fs::path>& chain) {
+  const std::string name = file.string();
+  std::error_code error;
+  const fs::path canonical = fs::weakly_canonical(file, error);
+  if (std::find(chain.begin(), chain.end(), canonical) != chain.end() || chain.size() >= 16) {
+    std::string names;
+    for (const auto& link : chain) names += link.filename().string() + " → ";
+    throw SettingsError(
+        fmt::format("{}: inherits: a loop ({}{})", name, names, file.filename().string()));
+  }
+  chain.push_back(canonical);
+  const YAML::Node root = read_profile(name);
+  if (!root.IsNull()) apply_root(settings, file, root, group, chain);  // empty: changes nothing
+  chain.pop_back();
+}
+
+void ProfileLoader::apply_root(Settings& settings, const fs::path& file, const YAML::Node& root,
+                               SettingGroup group, std::vector<fs::path>& chain) {
+  const std::string name = file.string();
+  // The parent first, whatever line `inherits` is on: this file's keys override it.
+  for (const auto& item : root)
+    if (item.first.IsScalar() && item.first.Scalar() == "inherits")
+      apply_file(settings,
+                 parent_of(file, item.second,
+                           fmt::format("{}:{}", name, item.first.Mark().line + 1), group),
+                 group, chain);
   for (const auto& item : root) {
     const std::string where = fmt::format("{}:{}", name, item.first.Mark().line + 1);
     // A YAML key may be a list or a mapping ("? [a, b]: 1"); a setting's name is plain text.
@@ -61,6 +124,7 @@ void ProfileLoader::apply_file(Settings& settings, const fs::path& file, Setting
       throw SettingsError(
           fmt::format("{}: a key must be a setting's name, not a list or a map", where));
     const std::string& key = item.first.Scalar();
+    if (key == "inherits") continue;
     const SettingDef* def = find_setting(key);
     if (def == nullptr)
       throw SettingsError(
@@ -71,9 +135,9 @@ void ProfileLoader::apply_file(Settings& settings, const fs::path& file, Setting
                       to_string(def->group), to_string(group)));
     try {
       settings.set_from_node(key, item.second, where);
-    } catch (const YAML::Exception& error) {
+    } catch (const YAML::Exception& yaml_error) {
       // The value's own checks name what they expect; this is the net under them.
-      throw SettingsError(fmt::format("{}: `{}`: {}", where, key, error.msg));
+      throw SettingsError(fmt::format("{}: `{}`: {}", where, key, yaml_error.msg));
     }
   }
 }

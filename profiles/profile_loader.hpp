@@ -7,6 +7,10 @@
 
 #include "profiles/settings.hpp"
 
+namespace YAML {
+class Node;
+}
+
 namespace zipfab::profiles {
 
 struct ProfileChoice {
@@ -26,7 +30,9 @@ class ProfileLoader {
   // Layers defaults < printer < material < mesh < overrides.
   Settings load(const ProfileChoice& choice) const;
 
-  // Applies one YAML file's keys (of `group`, or slicing keys) onto settings.
+  // Applies one YAML file's keys (of `group`, or slicing keys) onto settings. `inherits: NAME`
+  // (a profile beside the file, else a shipped one of the same kind) or `inherits: FILE`
+  // (relative to this file) applies that profile first; a loop is an error naming the chain.
   static void apply_file(Settings& settings, const std::filesystem::path& file, SettingGroup group);
   // Applies "key=value" overrides.
   static void apply_overrides(Settings& settings, const std::vector<std::string>& overrides);
@@ -37,6 +43,12 @@ class ProfileLoader {
   const std::filesystem::path& profile_dir() const { return profile_dir_; }
 
  private:
+  static void apply_file(Settings& settings, const std::filesystem::path& file, SettingGroup group,
+                         std::vector<std::filesystem::path>& chain);
+  static void apply_root(Settings& settings, const std::filesystem::path& file,
+                         const YAML::Node& root, SettingGroup group,
+                         std::vector<std::filesystem::path>& chain);
+
   std::filesystem::path profile_dir_;
 };
 

@@ -194,7 +194,11 @@ std::string settings_table_markdown() {
       "`--set key=value`. A printer file may set printer and slicing keys, a material file "
       "material and slicing keys, a mesh file mesh and slicing keys; sheet keys are set with a "
       "design's `set:` or `--set`. Unknown keys, wrong types "
-      "and values out of range are errors naming the file, line and key.\n";
+      "and values out of range are errors naming the file, line and key.\n\n"
+      "A profile may start from another of its kind with `inherits: NAME` (a profile beside it, "
+      "else a shipped one: `inherits: generic-marlin`) or `inherits: FILE` (relative to it); the "
+      "parent's keys are applied first, so the file only lists what differs (the shipped "
+      "`creality-ender3` inherits `generic-marlin`). A loop is an error naming the chain.\n";
   for (auto group : {G::printer, G::material, G::mesh, G::slicing, G::sheet}) {
     out += fmt::format(
         "\n## {}\n\n| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n",

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -164,10 +165,12 @@ TEST(ProfileLoader, NoMeshMeansPlain) {
 
 TEST(ProfileLoader, EveryShippedProfileLoads) {
   auto loader = source_loader();
-  EXPECT_EQ(loader.available("printer"),
-            (std::vector<std::string>{"creality-ender3", "generic-klipper", "generic-marlin",
-                                      "prusa-mk3s", "prusa-mk4", "ultimaker-s5"}));
-  EXPECT_EQ(loader.available("material"), (std::vector<std::string>{"petg", "pla", "tough-pla"}));
+  // Whatever profiles/ ships (a new profile needs no edit here), sorted, every one loading.
+  const auto printers = loader.available("printer");
+  EXPECT_GE(printers.size(), 6U);
+  EXPECT_TRUE(std::is_sorted(printers.begin(), printers.end()));
+  EXPECT_NE(std::find(printers.begin(), printers.end(), "generic-marlin"), printers.end());
+  EXPECT_GE(loader.available("material").size(), 3U);
   EXPECT_GE(loader.available("mesh").size(), 3u);
   for (const auto& printer : loader.available("printer"))
     for (const auto& material : loader.available("material"))
@@ -198,6 +201,60 @@ TEST(ProfileLoader, EveryShippedProfileLoads) {
   EXPECT_DOUBLE_EQ(loader.load({"ultimaker-s5", "tough-pla", "fiberglass-screen-0.3", {}})
                        .get_real("filament_diameter"),
                    2.85);
+}
+
+TEST(ProfileLoader, InheritsAppliesTheParentFirst) {
+  // A profile beside the file, by name; a file by path; a shipped profile by name.
+  write_temp("base-printer.yaml", "printer_name: Base\nbed_width: 180\nbed_depth: 190\n");
+  const auto child = write_temp("child-printer.yaml",
+                                "bed_width: 250\ninherits: base-printer\nprinter_name: Child\n");
+  auto settings = Settings::defaults();
+  ProfileLoader::apply_file(settings, child, SettingGroup::printer);
+  EXPECT_EQ(settings.get_string("printer_name"), "Child");  // the child's, though listed after
+  EXPECT_DOUBLE_EQ(settings.get_real("bed_width"), 250);
+  EXPECT_DOUBLE_EQ(settings.get_real("bed_depth"), 190);  // the parent's
+  const auto grandchild =
+      write_temp("grandchild-printer.yaml", "inherits: ./child-printer.yaml\nbed_depth: 100\n");
+  settings = Settings::defaults();
+  ProfileLoader::apply_file(settings, grandchild, SettingGroup::printer);
+  EXPECT_EQ(settings.get_string("printer_name"), "Child");
+  EXPECT_DOUBLE_EQ(settings.get_real("bed_depth"), 100);
+  const auto mine = write_temp("my-mk4.yaml", "inherits: prusa-mk4\nbed_width: 251\n");
+  settings = source_loader().load({mine.string(), "pla", "", {}});
+  EXPECT_EQ(settings.get_string("printer_name"), "Prusa MK4");
+  EXPECT_DOUBLE_EQ(settings.get_real("bed_width"), 251);
+  // The shipped Ender-3 inherits the generic Marlin printer and overrides what differs.
+  const auto ender = source_loader().load({"creality-ender3", "pla", "", {}});
+  EXPECT_EQ(ender.get_string("gcode_flavour"), "marlin");
+  EXPECT_DOUBLE_EQ(ender.get_real("bed_width"), 220);
+  EXPECT_DOUBLE_EQ(ender.get_real("idle_timeout_s"), 0);
+  EXPECT_EQ(ender.get_string("pause_disarm_gcode"), "");
+}
+
+TEST(ProfileLoader, BadInheritanceIsALocatedError) {
+  auto settings = Settings::defaults();
+  write_temp("loop-a.yaml", "inherits: loop-b\n");
+  const auto b = write_temp("loop-b.yaml", "bed_width: 200\ninherits: loop-a\n");
+  auto message = error_of([&] { ProfileLoader::apply_file(settings, b, SettingGroup::printer); });
+  EXPECT_NE(message.find("inherits: a loop (loop-b.yaml → loop-a.yaml → loop-b.yaml)"),
+            std::string::npos)
+      << message;
+  const auto missing = write_temp("orphan.yaml", "bed_width: 200\ninherits: no-such-printer\n");
+  message = error_of([&] { ProfileLoader::apply_file(settings, missing, SettingGroup::printer); });
+  EXPECT_NE(message.find("orphan.yaml:2: inherits: no profile `no-such-printer` beside this file "
+                         "or among the shipped printers"),
+            std::string::npos)
+      << message;
+  const auto listed = write_temp("listed.yaml", "inherits: [a, b]\n");
+  message = error_of([&] { ProfileLoader::apply_file(settings, listed, SettingGroup::printer); });
+  EXPECT_NE(message.find("listed.yaml:1: inherits: expected the name or file of one profile"),
+            std::string::npos)
+      << message;
+  // A material cannot inherit a printer: it is looked for among the materials.
+  const auto material = write_temp("mat.yaml", "inherits: generic-marlin\n");
+  message =
+      error_of([&] { ProfileLoader::apply_file(settings, material, SettingGroup::material); });
+  EXPECT_NE(message.find("among the shipped materials"), std::string::npos) << message;
 }
 
 // Found by fuzz_profile_yaml: a key that is a YAML list or map ("? [a, b]: 1") threw yaml-cpp's
