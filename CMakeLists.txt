@@ -50,6 +50,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # Eigen3::Eigen; NO_MODULE: not CGA
 # Headers are included from the repository root: #include "geometry/slicer.hpp".
 include_directories(${CMAKE_SOURCE_DIR})
 
+add_subdirectory(core)
 add_subdirectory(profiles)
 add_subdirectory(geometry)
 add_subdirectory(printer)

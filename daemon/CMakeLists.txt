@@ -1,22 +1,17 @@
 # The daemon's library (job model, journal, queue, control socket, printers) and zipfabd.
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 file(GLOB ZIPFAB_DAEMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-if(NOT ZIPFAB_DAEMON_SOURCES)
-  return()
-endif()
 add_library(zipfab_daemon STATIC ${ZIPFAB_DAEMON_SOURCES})
 target_link_libraries(zipfab_daemon PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
                                      nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
                                      Boost::boost PkgConfig::SYSTEMD)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main/zipfabd_main.cpp)
-  # zipfabd's command line as a library: its main calls it, and so does zipfabd-test-kinds.
-  add_library(zipfabd_program STATIC main/zipfabd_program.cpp)
-  target_link_libraries(zipfabd_program PUBLIC zipfab_daemon CLI11::CLI11)
-  add_executable(zipfabd main/zipfabd_main.cpp)
-  target_link_libraries(zipfabd PRIVATE zipfabd_program)
-  install(TARGETS zipfabd RUNTIME DESTINATION bin)
-endif()
+# zipfabd's command line as a library: its main calls it, and so does zipfabd-test-kinds.
+add_library(zipfabd_program STATIC main/zipfabd_program.cpp)
+target_link_libraries(zipfabd_program PUBLIC zipfab_daemon CLI11::CLI11)
+add_executable(zipfabd main/zipfabd_main.cpp)
+target_link_libraries(zipfabd PRIVATE zipfabd_program)
+install(TARGETS zipfabd RUNTIME DESTINATION bin)
 
 # systemd integration: the unit (ExecStart under the install prefix), the zipfab user
 # (sysusers.d) and an example configuration. The generated unit is build/daemon/systemd/.

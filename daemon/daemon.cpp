@@ -12,15 +12,15 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/contained.hpp"
+#include "core/excerpt.hpp"
+#include "core/input_error.hpp"
 #include "daemon/job_preparer.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/journal_salvage.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/utc_time.hpp"
 #include "printer/atomic_file_set.hpp"
-#include "profiles/contained.hpp"
-#include "profiles/excerpt.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::daemon {

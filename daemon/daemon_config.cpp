@@ -11,9 +11,9 @@
 #include <sstream>
 #include <string_view>
 
-#include "profiles/closest_name.hpp"
-#include "profiles/excerpt.hpp"
-#include "profiles/input_error.hpp"
+#include "core/closest_name.hpp"
+#include "core/excerpt.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::daemon {
 
@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string suggestion(std::string_view key, const std::vector<std::string_view>& known) {
-  const std::string best = profiles::closest_name(key, known);
+  const std::string best = closest_name(key, known);
   return best.empty() ? "" : fmt::format(" (did you mean '{}'?)", best);
 }
 

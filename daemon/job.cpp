@@ -12,9 +12,9 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/excerpt.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/utc_time.hpp"
-#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 

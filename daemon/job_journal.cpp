@@ -14,8 +14,8 @@
 #include <system_error>
 #include <type_traits>
 
+#include "core/excerpt.hpp"
 #include "daemon/utc_time.hpp"
-#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 

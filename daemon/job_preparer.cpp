@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 
+#include "core/input_error.hpp"
 #include "geometry/design_file.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/slicer.hpp"
@@ -13,7 +14,6 @@
 #include "printer/line_protocol.hpp"
 #include "printer/print_hash.hpp"
 #include "printer/print_manifest.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::daemon {

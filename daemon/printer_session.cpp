@@ -8,9 +8,9 @@
 
 #include <boost/asio/post.hpp>
 
+#include "core/contained.hpp"
 #include "daemon/job_preparer.hpp"
 #include "printer/port_lister.hpp"
-#include "profiles/contained.hpp"
 
 namespace zipfab::daemon {
 

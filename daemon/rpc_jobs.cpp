@@ -5,13 +5,13 @@
 
 #include <cmath>
 
+#include "core/excerpt.hpp"
+#include "core/input_error.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/rpc_params.hpp"
 #include "daemon/utc_time.hpp"
-#include "profiles/excerpt.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::daemon {

@@ -2,8 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include "core/excerpt.hpp"
 #include "daemon/rpc_error.hpp"
-#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 

@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/excerpt.hpp"
 #include "daemon/rpc_error.hpp"
-#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 

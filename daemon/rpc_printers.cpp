@@ -3,12 +3,12 @@
 
 #include <cmath>
 
+#include "core/excerpt.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/rpc_params.hpp"
 #include "daemon/utc_time.hpp"
-#include "profiles/excerpt.hpp"
 
 namespace zipfab::daemon {
 

@@ -2,7 +2,7 @@
 // the profiles it names); the message starts with the file (and line) and key at fault.
 #pragma once
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::geometry {
 

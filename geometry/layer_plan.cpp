@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::geometry {

@@ -5,9 +5,9 @@
 #include <cstdint>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "geometry/mesh_topology.hpp"
 #include "geometry/triangle_mesh.hpp"
-#include "profiles/input_error.hpp"
 
 namespace zipfab::profiles {
 class Settings;

@@ -3,8 +3,8 @@
 
 #include <string>
 
+#include "core/input_error.hpp"
 #include "geometry/triangle_mesh.hpp"
-#include "profiles/input_error.hpp"
 
 namespace zipfab::geometry {
 

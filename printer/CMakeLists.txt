@@ -4,9 +4,7 @@ target_compile_definitions(zipfab_printer PUBLIC ZIPFAB_VERSION="${PROJECT_VERSI
 target_link_libraries(zipfab_printer PUBLIC zipfab_geometry zipfab_profiles nlohmann_json::nlohmann_json
                                      PkgConfig::SERIALPORT Boost::boost util)
 
-# The simulated printer (printer/sim/), when its sources exist.
+# The simulated printer (printer/sim/).
 file(GLOB ZIPFAB_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
-if(ZIPFAB_SIM_SOURCES)
-  add_library(zipfab_printer_sim STATIC ${ZIPFAB_SIM_SOURCES})
-  target_link_libraries(zipfab_printer_sim PUBLIC zipfab_printer util)
-endif()
+add_library(zipfab_printer_sim STATIC ${ZIPFAB_SIM_SOURCES})
+target_link_libraries(zipfab_printer_sim PUBLIC zipfab_printer util)

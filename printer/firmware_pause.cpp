@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_format.hpp"
 #include "printer/line_protocol.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {

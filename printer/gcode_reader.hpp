@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::printer {
 

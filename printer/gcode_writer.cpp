@@ -7,12 +7,12 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_format.hpp"
 #include "printer/gcode_time_estimate.hpp"
 #include "printer/layer_slowdown.hpp"
 #include "printer/marlin_arc.hpp"
 #include "printer/print_version.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {

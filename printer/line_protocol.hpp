@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::printer {
 

@@ -128,7 +128,8 @@ std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const
     return std::nullopt;
   }
   // A kilometre is beyond any bed; beyond it the numbers would not survive the format's steps.
-  for (const double v : {target.x, target.y, target.z, target.e, arc->i, arc->j}) {
+  for (const double v : {start.x, start.y, start.z, start.e, target.x, target.y, target.z, target.e,
+                         arc->i, arc->j}) {
     if (!(std::fabs(v) <= 1e6)) {
       error = "an arc with a number out of range: `" + std::string(command) + "`";
       return std::nullopt;

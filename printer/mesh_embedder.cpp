@@ -8,10 +8,10 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_format.hpp"
 #include "printer/gcode_reader.hpp"
 #include "printer/gcode_text.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::printer {
 

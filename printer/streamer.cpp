@@ -6,9 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/contained.hpp"
 #include "printer/marlin_arc.hpp"
 #include "printer/reply_parser.hpp"
-#include "profiles/contained.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::printer {

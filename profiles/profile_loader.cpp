@@ -6,8 +6,8 @@
 #include <algorithm>
 #include <cstdlib>
 
-#include "profiles/closest_name.hpp"
-#include "profiles/excerpt.hpp"
+#include "core/closest_name.hpp"
+#include "core/excerpt.hpp"
 #include "profiles/settings_table.hpp"
 
 namespace zipfab::profiles {

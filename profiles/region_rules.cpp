@@ -3,8 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include "profiles/excerpt.hpp"
-#include "profiles/input_error.hpp"
+#include "core/excerpt.hpp"
+#include "core/input_error.hpp"
 
 namespace zipfab::profiles {
 

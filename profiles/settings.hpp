@@ -8,7 +8,7 @@
 #include <string_view>
 #include <variant>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 #include "profiles/region_rules.hpp"
 #include "profiles/setting_def.hpp"
 

@@ -4,9 +4,6 @@ include(GoogleTest)
 # tests.
 function(zipfab_test_program name dir)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
-  if(NOT sources)
-    return()
-  endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
   target_compile_definitions(${name} PRIVATE
@@ -20,47 +17,35 @@ zipfab_test_program(zipfab_profiles_tests profiles zipfab_profiles)
 zipfab_test_program(zipfab_geometry_tests geometry zipfab_geometry)
 zipfab_test_program(zipfab_printer_tests printer zipfab_printer)
 zipfab_test_program(zipfab_output_tests output zipfab_output)
-if(TARGET zipfab_printer_sim)
-  zipfab_test_program(zipfab_link_tests link zipfab_printer_sim)
-endif()
+zipfab_test_program(zipfab_link_tests link zipfab_printer_sim)
 # The daemon's library: model, journal, control socket (real sockets, real files).
-if(TARGET zipfab_daemon)
-  zipfab_test_program(zipfab_daemon_tests daemon zipfab_daemon)
-endif()
+zipfab_test_program(zipfab_daemon_tests daemon zipfab_daemon)
 # End-to-end tests of zipfabd with the CLI and zipfab-sim, as an operator would run them.
-if(TARGET zipfabd)
-  zipfab_test_program(zipfab_daemon_e2e_tests daemon_e2e zipfab_daemon)
-  if(TARGET zipfab_daemon_e2e_tests)
-    add_dependencies(zipfab_daemon_e2e_tests zipfabd zipfab zipfab-sim)
-  endif()
-endif()
+zipfab_test_program(zipfab_daemon_e2e_tests daemon_e2e zipfab_daemon)
+add_dependencies(zipfab_daemon_e2e_tests zipfabd zipfab zipfab-sim)
+
+# The layering (core < profiles < geometry < printer < output < daemon < tools; CGAL only in
+# geometry/cgal/), checked on every source file's includes.
+add_test(NAME Layering.IncludesPointOnlyDownwards
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${CMAKE_SOURCE_DIR})
 
 # The tests' design kinds (tests/kinds/, each a folder and a line in test_kinds.cpp) and the CLI
 # and daemon with them registered, zipfab-test-kinds and zipfabd-test-kinds: a kind that only the
 # tests know goes through `zipfab design` and zipfabd like any other (tests/kinds_e2e/).
-if(TARGET zipfabd_program AND TARGET zipfab_cli)
-  file(GLOB_RECURSE ZIPFAB_TEST_KIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinds/*.cpp)
-  list(FILTER ZIPFAB_TEST_KIND_SOURCES EXCLUDE REGEX "/kinds/main/")
-  add_library(zipfab_test_kinds STATIC ${ZIPFAB_TEST_KIND_SOURCES})
-  target_link_libraries(zipfab_test_kinds PUBLIC zipfab_geometry)
-  add_executable(zipfab-test-kinds kinds/main/zipfab_test_kinds_main.cpp)
-  target_link_libraries(zipfab-test-kinds PRIVATE zipfab_test_kinds zipfab_cli)
-  add_executable(zipfabd-test-kinds kinds/main/zipfabd_test_kinds_main.cpp)
-  target_link_libraries(zipfabd-test-kinds PRIVATE zipfab_test_kinds zipfabd_program)
-  zipfab_test_program(zipfab_kinds_e2e_tests kinds_e2e zipfab_daemon)
-  if(TARGET zipfab_kinds_e2e_tests)
-    add_dependencies(zipfab_kinds_e2e_tests zipfab-test-kinds zipfabd-test-kinds zipfab zipfab-sim)
-  endif()
-endif()
+file(GLOB_RECURSE ZIPFAB_TEST_KIND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinds/*.cpp)
+list(FILTER ZIPFAB_TEST_KIND_SOURCES EXCLUDE REGEX "/kinds/main/")
+add_library(zipfab_test_kinds STATIC ${ZIPFAB_TEST_KIND_SOURCES})
+target_link_libraries(zipfab_test_kinds PUBLIC zipfab_geometry)
+add_executable(zipfab-test-kinds kinds/main/zipfab_test_kinds_main.cpp)
+target_link_libraries(zipfab-test-kinds PRIVATE zipfab_test_kinds zipfab_cli)
+add_executable(zipfabd-test-kinds kinds/main/zipfabd_test_kinds_main.cpp)
+target_link_libraries(zipfabd-test-kinds PRIVATE zipfab_test_kinds zipfabd_program)
+zipfab_test_program(zipfab_kinds_e2e_tests kinds_e2e zipfab_daemon)
+add_dependencies(zipfab_kinds_e2e_tests zipfab-test-kinds zipfabd-test-kinds zipfab zipfab-sim)
 
 # End-to-end tests run the built executables (zipfab, zipfab-sim) as a user would.
 zipfab_test_program(zipfab_integration_tests integration zipfab_printer nlohmann_json::nlohmann_json)
-if(TARGET zipfab_integration_tests)
-  add_dependencies(zipfab_integration_tests zipfab)
-  if(TARGET zipfab-sim)
-    add_dependencies(zipfab_integration_tests zipfab-sim)
-  endif()
-endif()
+add_dependencies(zipfab_integration_tests zipfab zipfab-sim)
 
 # libFuzzer targets (clang, -DZIPFAB_FUZZ=ON): tests/fuzz/.
 if(ZIPFAB_FUZZ)

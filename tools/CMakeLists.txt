@@ -3,22 +3,16 @@
 file(GLOB ZIPFAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab/*.cpp)
 add_library(zipfab_cli STATIC ${ZIPFAB_CLI_SOURCES})
 target_link_libraries(zipfab_cli PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
-                                        CLI11::CLI11 nlohmann_json::nlohmann_json)
-if(TARGET zipfab_printer_sim)
-  target_link_libraries(zipfab_cli PUBLIC zipfab_printer_sim)
-endif()
+                                        zipfab_printer_sim CLI11::CLI11
+                                        nlohmann_json::nlohmann_json)
 # The control-socket client (zipfab submit, status, resume, tui, ...) and the TUI's curses.
 pkg_check_modules(NCURSES REQUIRED IMPORTED_TARGET ncursesw)
-if(TARGET zipfab_daemon)
-  target_link_libraries(zipfab_cli PUBLIC zipfab_daemon PkgConfig::NCURSES)
-endif()
+target_link_libraries(zipfab_cli PUBLIC zipfab_daemon PkgConfig::NCURSES)
 add_executable(zipfab zipfab_main.cpp)
 target_link_libraries(zipfab PRIVATE zipfab_cli)
 install(TARGETS zipfab RUNTIME DESTINATION bin)
 
-# The simulated printer executable, when its library exists.
-if(TARGET zipfab_printer_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/zipfab_sim_main.cpp)
-  add_executable(zipfab-sim zipfab_sim_main.cpp)
-  target_link_libraries(zipfab-sim PRIVATE zipfab_printer_sim CLI11::CLI11)
-  install(TARGETS zipfab-sim RUNTIME DESTINATION bin)
-endif()
+# The simulated printer (printer/sim/) as a program.
+add_executable(zipfab-sim zipfab_sim_main.cpp)
+target_link_libraries(zipfab-sim PRIVATE zipfab_printer_sim CLI11::CLI11)
+install(TARGETS zipfab-sim RUNTIME DESTINATION bin)

@@ -11,9 +11,9 @@
 #include <iostream>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "daemon/daemon.hpp"
 #include "daemon/daemon_config.hpp"
-#include "profiles/input_error.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 #include "tests/daemon/temp_dir.hpp"
 
 using namespace zipfab::daemon;

@@ -3,8 +3,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "daemon/daemon_config.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/input_error.hpp"
 #include "geometry/design_file.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -5,12 +5,12 @@
 #include <cstdint>
 #include <sstream>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_reader.hpp"
 #include "printer/gcode_stats.hpp"
 #include "printer/host_pause_modes.hpp"
 #include "printer/marlin_arc.hpp"
 #include "printer/source_slicer.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

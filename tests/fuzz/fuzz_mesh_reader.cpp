@@ -3,13 +3,13 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/input_error.hpp"
 #include "geometry/cgal/polygon_soup_reader.hpp"
 #include "geometry/mesh_check.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/off_reader.hpp"
 #include "geometry/ply_reader.hpp"
 #include "geometry/three_mf_reader.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -3,10 +3,10 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/input_error.hpp"
 #include "printer/firmware_pause.hpp"
 #include "printer/mesh_embedder.hpp"
 #include "printer/streamer.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 

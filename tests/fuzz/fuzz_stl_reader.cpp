@@ -2,10 +2,10 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "core/input_error.hpp"
 #include "geometry/mesh_check.hpp"
 #include "geometry/mesh_topology.hpp"
 #include "geometry/stl_reader.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -27,9 +27,9 @@
 
 #include <fmt/format.h>
 
+#include "core/input_error.hpp"
 #include "printer/link.hpp"
 #include "printer/streamer.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 

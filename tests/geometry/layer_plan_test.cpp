@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "core/input_error.hpp"
 #include "geometry/layer_plan.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/settings.hpp"
 
 namespace zipfab::geometry {

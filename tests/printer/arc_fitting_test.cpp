@@ -264,6 +264,11 @@ TEST(MarlinArc, HostileArcsAreRefusedWithTheReason) {
   // R 0 is no radius (Marlin: "Arc radius error").
   EXPECT_FALSE(MarlinArc::from_command("G3 X20 Y10 R0", modes, error));
   EXPECT_NE(error.find("I and J"), std::string::npos) << error;
+  // A start beyond the range (G92 X with 300 digits) is refused too: its steps would overflow.
+  MotionModes far;
+  far.note_command("G92 X" + std::string(300, '9') + " Y0 Z0 E0");
+  EXPECT_FALSE(MarlinArc::from_command("G2 X0 Y0 I1 J0", far, error));
+  EXPECT_NE(error.find("out of range"), std::string::npos) << error;
   const MarlinArc huge{{0, 0}, {0, 0}, 1e200, 1e200, false};
   EXPECT_TRUE(huge.segments().empty());
   EXPECT_TRUE(MarlinArc::from_command("G3 X20 Y10 I5 J0 E1", modes, error)) << error;

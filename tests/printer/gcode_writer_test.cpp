@@ -4,9 +4,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_reader.hpp"
 #include "printer/gcode_writer.hpp"
-#include "profiles/input_error.hpp"
 #include "tests/printer/printer_test_support.hpp"
 
 namespace zipfab::printer {

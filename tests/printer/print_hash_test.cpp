@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include "core/input_error.hpp"
 #include "printer/print_hash.hpp"
-#include "profiles/input_error.hpp"
 
 namespace zipfab::printer {
 namespace {

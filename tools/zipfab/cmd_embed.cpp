@@ -8,9 +8,9 @@
 #include <memory>
 #include <optional>
 
+#include "core/input_error.hpp"
 #include "printer/atomic_file_set.hpp"
 #include "printer/mesh_embedder.hpp"
-#include "profiles/input_error.hpp"
 #include "profiles/profile_loader.hpp"
 #include "tools/zipfab/commands.hpp"
 

@@ -7,8 +7,8 @@
 #include <memory>
 #include <system_error>
 
+#include "core/input_error.hpp"
 #include "printer/gcode_stats.hpp"
-#include "profiles/input_error.hpp"
 #include "tools/zipfab/commands.hpp"
 
 namespace zipfab::cli {

@@ -5,7 +5,7 @@
 
 #include <iostream>
 
-#include "profiles/input_error.hpp"
+#include "core/input_error.hpp"
 #include "tools/zipfab/commands.hpp"
 
 namespace zipfab::cli {

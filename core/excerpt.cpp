@@ -1,4 +1,4 @@
-#include "profiles/excerpt.hpp"
+#include "core/excerpt.hpp"
 
 namespace zipfab {
 

@@ -5,9 +5,9 @@
 #include <string_view>
 #include <vector>
 
-namespace zipfab::profiles {
+namespace zipfab {
 
 // The name within 3 edits (Levenshtein) of `key`, the closest first found; "" when none is.
 std::string closest_name(std::string_view key, const std::vector<std::string_view>& names);
 
-}  // namespace zipfab::profiles
+}  // namespace zipfab

@@ -1,8 +1,8 @@
-#include "profiles/closest_name.hpp"
+#include "core/closest_name.hpp"
 
 #include <algorithm>
 
-namespace zipfab::profiles {
+namespace zipfab {
 
 namespace {
 
@@ -36,4 +36,4 @@ std::string closest_name(std::string_view key, const std::vector<std::string_vie
   return std::string(best);
 }
 
-}  // namespace zipfab::profiles
+}  // namespace zipfab
