@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "printer/line_protocol.hpp"
 
 namespace zipfab::printer::sim {
 
@@ -16,61 +15,14 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Marlin 2.x strings (Marlin/src/core/language.h): hosts look for them, keep them exact.
-constexpr const char* kErrLineNo = "Line Number is not Last Line Number+1, Last Line: ";
-constexpr const char* kErrChecksum = "checksum mismatch, Last Line: ";
-constexpr const char* kErrNoChecksum = "No Checksum with line number, Last Line: ";
-constexpr const char* kErrNoLineNumber = "No Line Number with checksum, Last Line: ";
 constexpr const char* kErrKilled = "Error:Printer halted. kill() called!";
 constexpr const char* kBusyProcessing = "busy: processing";
 constexpr const char* kBusyPausedForUser = "busy: paused for user";
-
-// G-code parameters: a letter followed by a number ("X10.5", "E-2"). has(k) is Marlin's
-// seenval (a number was given); seen(k) also counts a bare letter ("G28 X").
-struct Params {
-  std::array<std::optional<double>, 26> value{};
-  std::array<bool, 26> present{};
-
-  static Params parse(std::string_view args) {
-    Params p;
-    std::size_t i = 0;
-    while (i < args.size()) {
-      const unsigned char ch = static_cast<unsigned char>(args[i]);
-      if (!std::isalpha(ch)) {
-        ++i;
-        continue;
-      }
-      const int k = std::toupper(ch) - 'A';
-      std::size_t j = i + 1;
-      while (j < args.size() && !std::isalpha(static_cast<unsigned char>(args[j])) &&
-             args[j] != ' ')
-        ++j;
-      const std::string number(args.substr(i + 1, j - i - 1));
-      char* end = nullptr;
-      const double v = std::strtod(number.c_str(), &end);
-      p.present[k] = true;
-      if (!number.empty() && end == number.c_str() + number.size()) p.value[k] = v;
-      i = j;
-    }
-    return p;
-  }
-  bool has(char k) const { return value[k - 'A'].has_value(); }
-  bool seen(char k) const { return present[k - 'A']; }
-  double get(char k, double fallback = 0) const { return value[k - 'A'].value_or(fallback); }
-};
 
 std::string fixed2(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.2f", v);
   return buf;
-}
-
-// The arguments after the command word ("G1 X5 Y3" -> "X5 Y3").
-std::string_view args_of(std::string_view cmd) {
-  std::size_t i = 1;
-  while (i < cmd.size() && (std::isdigit(static_cast<unsigned char>(cmd[i])) || cmd[i] == '.')) ++i;
-  cmd.remove_prefix(i);
-  while (!cmd.empty() && cmd.front() == ' ') cmd.remove_prefix(1);
-  return cmd;
 }
 
 }  // namespace
@@ -150,251 +102,6 @@ int SimFirmware::planner_free(double now_s) {
 
 void SimFirmware::quickstop() {
   planner_.clear();
-}
-
-// ---- the RX interrupt ----------------------------------------------------------------------
-
-void SimFirmware::receive(std::string_view bytes, double now_s) {
-  for (char c : bytes) {
-    if (opt_.emergency_parser && !halted_) emergency_parse(c, now_s);
-    if (rx_.size() < rx_capacity_) {
-      if (dropping_) {
-        event("overflow", std::nullopt, burst_, now_s);
-        dropping_ = false;
-      }
-      rx_.push_back(c);
-      ++stats_.bytes_received;
-    } else {
-      ++stats_.rx_overflow_bytes;
-      if (!dropping_) {
-        ++stats_.rx_overflows;
-        dropping_ = true;
-        burst_ = 0;
-      }
-      ++burst_;
-    }
-  }
-}
-
-// Marlin's EmergencyParser (feature/e_parser.h) watches every received byte, even ones the full
-// ring drops, and acts on M108, M112, M410 and M876 S<n> at the end of their line.
-void SimFirmware::emergency_parse(char c, double now_s) {
-  if (c != '\n' && c != '\r') {
-    if (ep_line_.size() < 64) ep_line_ += c;
-    return;
-  }
-  std::string_view s = ep_line_;
-  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
-  if (!s.empty() && s.front() == 'N') {
-    s.remove_prefix(1);
-    while (!s.empty() && (std::isdigit(static_cast<unsigned char>(s.front())) || s.front() == '-' ||
-                          s.front() == ' '))
-      s.remove_prefix(1);
-  }
-  if (const auto star = s.find('*'); star != std::string_view::npos) s = s.substr(0, star);
-  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
-  if (s == "M108") {
-    wait_for_user_ = wait_for_heatup_ = false;
-  } else if (s == "M112") {
-    kill(now_s);
-  } else if (s == "M410") {
-    quickstop();
-  } else if (s.substr(0, 4) == "M876") {
-    const auto p = Params::parse(s.substr(4));
-    if (p.has('S')) wait_for_user_ = false;
-  }
-  ep_line_.clear();
-}
-
-// ---- Marlin's get_serial_commands ---------------------------------------------------------
-
-void SimFirmware::read_serial(double now_s) {
-  while (!rx_.empty()) {
-    if (!halted_ && queue_.size() >= static_cast<std::size_t>(opt_.bufsize)) return;
-    const char c = rx_.front();
-    rx_.pop_front();
-    if (c == '\n' || c == '\r') {
-      skip_to_eol_ = false;
-      if (line_.empty()) continue;  // an empty line: no reply
-      std::string line;
-      line.swap(line_);
-      handle_line(std::move(line), now_s);
-      if (disconnect_ || stall_until_s_) return;
-      continue;
-    }
-    if (skip_to_eol_) continue;  // ';' comment or line overflow
-    if (c == ';') {
-      skip_to_eol_ = true;
-      continue;
-    }
-    if (c == 0x08) {  // backspace erases the previous character
-      if (!line_.empty()) line_.pop_back();
-      continue;
-    }
-    line_ += c;
-    if (line_.size() >= opt_.max_cmd_size - 1) skip_to_eol_ = true;  // rest is dropped
-  }
-}
-
-void SimFirmware::poll_serial(double now_s) {
-  if (opt_.serial_poll_s <= 0) {
-    read_serial(now_s);
-    return;
-  }
-  if (now_s < next_serial_s_ || rx_.empty()) return;
-  read_serial(now_s);
-  const double loop = 0.5 + std::uniform_real_distribution<double>(0.0, 1.0)(loop_rng_);
-  next_serial_s_ = now_s + opt_.serial_poll_s * loop;
-}
-
-void SimFirmware::line_error(const char* message, double now_s) {
-  print(std::string("Error:") + message + std::to_string(last_n_));
-  // gcode_line_error: "Clear out the RX buffer" - whatever has arrived is gone, even half lines
-  stats_.flushed_bytes += static_cast<std::int64_t>(rx_.size());
-  rx_.clear();
-  line_.clear();
-  skip_to_eol_ = false;
-  // flush_and_request_resend
-  print("Resend: " + std::to_string(last_n_ + 1));
-  print("ok");
-  ++stats_.resends_requested;
-  ++stats_.oks_sent;
-  (void)now_s;
-}
-
-void SimFirmware::handle_line(std::string line, double now_s) {
-  ++stats_.lines_received;
-  std::string command = line.substr(std::min(line.find_first_not_of(' '), line.size()));
-  if (command.empty()) return;
-
-  if (halted_) {  // a killed Marlin answers nothing; we repeat the error so a host notices
-    print(kErrKilled);
-    return;
-  }
-
-  bool stall_after = false;
-  if (command.front() == 'N') {
-    const auto star = command.rfind('*');
-    if (opt_.corrupt_rate > 0 && star != std::string::npos && uniform() < opt_.corrupt_rate) {
-      // Flip one byte of the command part (never the N word, '*' or the checksum), so the
-      // checksum must fail: XOR changes whenever one byte does.
-      const auto space = command.find(' ');
-      if (space != std::string::npos && space + 1 < star) {
-        const std::size_t begin = space + 1;
-        const std::size_t index = begin + static_cast<std::size_t>(rng_() % (star - begin));
-        static constexpr std::string_view kLetters = "ABCDFHJKLQRUVWZ";  // no M, N, E, G, digits
-        char replacement = kLetters[rng_() % kLetters.size()];
-        if (replacement == command[index]) replacement = replacement == 'Q' ? 'K' : 'Q';
-        command[index] = replacement;
-        ++stats_.corrupted_lines;
-        std::optional<std::int64_t> n = std::strtoll(command.c_str() + 1, nullptr, 10);
-        event("corrupted", n, 0, now_s);
-      }
-    }
-
-    // Marlin: M110 takes its number from its N parameter and skips the sequence check.
-    const bool m110 = command.find("M110") != std::string::npos;
-    std::size_t npos = 0;
-    if (m110) {
-      const auto n2 = command.find('N', 4);
-      if (n2 != std::string::npos) npos = n2;
-    }
-    const std::int64_t gcode_n = std::strtoll(command.c_str() + npos + 1, nullptr, 10);
-    if (gcode_n != last_n_ + 1 && !m110) {
-      ++stats_.line_number_errors;
-      line_error(kErrLineNo, now_s);
-      return;
-    }
-    const auto apos = command.rfind('*');
-    if (apos != std::string::npos) {
-      const auto sum = LineProtocol::checksum(std::string_view(command).substr(0, apos));
-      if (std::strtol(command.c_str() + apos + 1, nullptr, 10) != sum) {
-        ++stats_.checksum_errors;
-        line_error(kErrChecksum, now_s);
-        return;
-      }
-    } else {
-      ++stats_.other_line_errors;
-      line_error(kErrNoChecksum, now_s);
-      return;
-    }
-    last_n_ = gcode_n;
-
-    // Faults keyed on a correctly received line number; each fires once.
-    if (opt_.reset_at_line && !reset_done_ && gcode_n == *opt_.reset_at_line) {
-      reset_done_ = true;
-      reset(now_s);
-      return;
-    }
-    if (opt_.disconnect_at_line && !disconnect_done_ && gcode_n == *opt_.disconnect_at_line) {
-      disconnect_done_ = true;
-      disconnect_ = true;
-      stats_.disconnected = true;
-      event("disconnect", gcode_n, 0, now_s);
-      return;
-    }
-    if (opt_.stall_at_line && !stall_done_ && gcode_n == *opt_.stall_at_line) {
-      stall_done_ = true;
-      stall_after = true;
-    }
-    if (opt_.stray_tail_at_line && !stray_done_ && gcode_n == *opt_.stray_tail_at_line) {
-      // What a flush that cut this line right after "N<n> " leaves: its command and checksum,
-      // unnumbered, ahead of the line itself (re-sent and accepted).
-      stray_done_ = true;
-      if (const auto space = command.find(' '); space != std::string::npos) {
-        event("stray_tail", gcode_n, 0, now_s);
-        handle_line(command.substr(space + 1), now_s);
-      }
-    }
-  } else {
-    if (opt_.refuse_unnumbered_checksum && command.find('*') != std::string::npos) {
-      ++stats_.other_line_errors;  // Marlin 1.x: a checksum needs a line number
-      line_error(kErrNoLineNumber, now_s);
-      return;
-    }
-    ++stats_.unnumbered_lines;
-  }
-
-  if (!opt_.emergency_parser) early_command(command, now_s);
-  if (halted_) return;
-
-  Command c;
-  c.buffer = command;
-  const UnframedLine unframed = LineProtocol::unframe(command);
-  c.line_number = unframed.line_number;
-  c.cmd = unframed.command;
-  if (!command.empty() && command.front() != 'N') {
-    // Unnumbered: Marlin's parser still ends the command at '*'.
-    const auto star = command.find('*');
-    std::string_view v = std::string_view(command).substr(0, star);
-    while (!v.empty() && v.back() == ' ') v.remove_suffix(1);
-    c.cmd = std::string(v);
-    c.line_number.reset();
-  }
-  if (!c.cmd.empty()) {
-    const char letter = static_cast<char>(std::toupper(static_cast<unsigned char>(c.cmd[0])));
-    if ((letter == 'G' || letter == 'M' || letter == 'T') && c.cmd.size() > 1 &&
-        std::isdigit(static_cast<unsigned char>(c.cmd[1]))) {
-      c.letter = letter;
-      c.code = std::atoi(c.cmd.c_str() + 1);
-    }
-  }
-  queue_.push_back(std::move(c));
-
-  if (stall_after) {
-    stall_until_s_ = now_s + opt_.stall_s;
-    event("stall_begin", last_n_, 0, now_s);
-  }
-}
-
-// With EMERGENCY_PARSER disabled, Marlin acts on M108/M112/M410 when the line is read - but
-// only on unnumbered lines: it looks at command[0..3] and a numbered line starts with 'N'.
-void SimFirmware::early_command(const std::string& command, double now_s) {
-  if (command.size() < 4 || command[0] != 'M') return;
-  const std::string_view code = std::string_view(command).substr(1, 3);
-  if (code == "108") wait_for_user_ = wait_for_heatup_ = false;
-  if (code == "112") kill(now_s);
-  if (code == "410") quickstop();
 }
 
 // ---- faults --------------------------------------------------------------------------------
@@ -644,7 +351,7 @@ void SimFirmware::finish(Command& c, double now_s, bool send_ok) {
 }
 
 void SimFirmware::move(const Command& c, double now_s) {
-  const Params p = Params::parse(args_of(c.cmd));
+  const SimParams p = SimParams::parse(args_of(c.cmd));
   auto axis = [&](char k, double current, bool relative) {
     if (!p.has(k)) return current;
     return relative ? current + p.get(k) : p.get(k);
@@ -659,7 +366,7 @@ void SimFirmware::move(const Command& c, double now_s) {
 bool SimFirmware::plan_arc(Command& c, double now_s) {
   if (!c.arc_started) {
     c.arc_started = true;
-    const Params p = Params::parse(args_of(c.cmd));
+    const SimParams p = SimParams::parse(args_of(c.cmd));
     auto axis = [&](char k, double current, bool relative) {
       if (!p.has(k)) return current;
       return relative ? current + p.get(k) : p.get(k);
@@ -721,289 +428,6 @@ void SimFirmware::plan_move(double nx, double ny, double nz, double ne, double n
   steppers_on_ = true;
 }
 
-bool SimFirmware::begin(Command& c, double now_s) {
-  const Params p = Params::parse(args_of(c.cmd));
-  const auto unknown = [&] {
-    print("echo:Unknown command: \"" + c.cmd + "\"");
-    finish(c, now_s);
-  };
-  if (c.letter == '?' && extended_command(c, now_s)) return true;
-  if (c.letter == 'G') {
-    switch (c.code) {
-      case 0:
-      case 1:
-        start_wait(c, Phase::planner, now_s, opt_.time_scale, kBusyProcessing);
-        return false;
-      case 2:
-      case 3:
-        if (!opt_.arcs) {  // without ARC_SUPPORT: an unknown command
-          unknown();
-          return true;
-        }
-        start_wait(c, Phase::planner, now_s, opt_.time_scale, kBusyProcessing);
-        return false;
-      case 4:
-      case 28:
-        start_wait(c, Phase::sync, now_s, opt_.time_scale, kBusyProcessing);
-        return false;
-      case 90:
-        relative_ = relative_e_ = false;  // Marlin's G90 also makes E absolute again
-        break;
-      case 91:
-        relative_ = relative_e_ = true;
-        break;
-      case 92:
-        if (p.has('X')) x_ = p.get('X');
-        if (p.has('Y')) y_ = p.get('Y');
-        if (p.has('Z')) z_ = p.get('Z');
-        if (p.has('E')) e_ = p.get('E');
-        break;
-      case 21:
-      case 29:
-      case 80:
-        break;
-      default:
-        unknown();
-        return true;
-    }
-    finish(c, now_s);
-    return true;
-  }
-  if (c.letter == 'M') {
-    switch (c.code) {
-      case 0:
-      case 1:
-      case 600:
-      case 400:
-        start_wait(c, Phase::sync, now_s, opt_.time_scale, kBusyProcessing);
-        return false;
-      case 82:
-        relative_e_ = false;
-        break;
-      case 83:
-        relative_e_ = true;
-        break;
-      case 17:
-        steppers_on_ = true;
-        break;
-      case 18:
-      case 84:
-        // With S it only sets the stepper inactivity timeout (S0: never); it disables nothing.
-        if (p.has('S')) {
-          timers_.set_stepper_timeout(p.get('S'), now_s);
-        } else {
-          steppers_on_ = false;
-        }
-        break;
-      case 85:
-        if (p.has('S')) timers_.set_inactivity_shutdown(p.get('S'), now_s);
-        break;
-      case 86:
-        if (timers_.klipper_style()) {
-          unknown();
-          return true;
-        }
-        if (p.has('T')) timers_.set_idle_trigger(p.get('T'));
-        if (p.has('S')) timers_.set_idle_timeout(p.get('S'), now_s);
-        break;
-      case 104:
-        hotend_.set_target(p.get('S', hotend_.target_c()), now_s);
-        break;
-      case 140:
-        bed_.set_target(p.get('S', bed_.target_c()), now_s);
-        break;
-      case 109:
-      case 190: {
-        SimHeater& h = c.code == 109 ? hotend_ : bed_;
-        c.heater = c.code == 109 ? 0 : 1;
-        c.wait_cooling = p.has('R');
-        const double target = p.has('R') ? p.get('R') : p.get('S', h.target_c());
-        h.set_target(target, now_s);
-        wait_for_heatup_ = target > 0;
-        start_wait(c, Phase::heating, now_s, opt_.heat_time_scale, kBusyProcessing);
-        return false;
-      }
-      case 105: {
-        trace(c, now_s);
-        c.phase = Phase::finish;
-        if (opt_.m105_separate_ok) {
-          // Repetier's layout: the report on a line of its own, then an ok like any other.
-          print(heater_states(now_s));
-          ok_to_send(c, now_s);
-        } else if (opt_.drop_ok_rate > 0 && uniform() < opt_.drop_ok_rate) {
-          ++stats_.dropped_oks;
-          event("dropped_ok", c.line_number, 0, now_s);
-        } else {
-          print("ok" + heater_states(now_s));  // M105 answers "ok T:..." instead of a plain ok
-          ++stats_.oks_sent;
-        }
-        return true;
-      }
-      case 106:
-        fan_ = static_cast<int>(std::clamp(p.get('S', 255), 0.0, 255.0));
-        break;
-      case 107:
-        fan_ = 0;
-        break;
-      case 108:
-        wait_for_user_ = wait_for_heatup_ = false;
-        break;
-      case 110:
-        if (p.has('N')) last_n_ = static_cast<std::int64_t>(p.get('N'));
-        break;
-      case 112:
-        kill(now_s);
-        return true;
-      case 114: {
-        print("X:" + fixed2(x_) + " Y:" + fixed2(y_) + " Z:" + fixed2(z_) + " E:" + fixed2(e_) +
-              " Count X:" + std::to_string(std::lround(x_ * 80)) + " Y:" +
-              std::to_string(std::lround(y_ * 80)) + " Z:" + std::to_string(std::lround(z_ * 400)));
-        break;
-      }
-      case 115: {
-        print("FIRMWARE_NAME:Marlin " + opt_.firmware_version +
-              " (Dec 22 2022 12:00:00) SOURCE_CODE_URL:github.com/MarlinFirmware/Marlin"
-              " PROTOCOL_VERSION:1.0 MACHINE_TYPE:zipfab-sim EXTRUDER_COUNT:1"
-              " UUID:cede2a2f-41a2-4748-9b12-c55c62f367ff");
-        const std::pair<const char*, bool> caps[] = {
-            {"SERIAL_XON_XOFF", false},
-            {"BINARY_FILE_TRANSFER", false},
-            {"EEPROM", false},
-            {"VOLUMETRIC", true},
-            {"AUTOREPORT_POS", false},
-            {"AUTOREPORT_TEMP", opt_.autoreport_temp},
-            {"PROGRESS", false},
-            {"PRINT_JOB", true},
-            {"AUTOLEVEL", false},
-            {"RUNOUT", false},
-            {"Z_PROBE", false},
-            {"LEVELING_DATA", false},
-            {"BUILD_PERCENT", false},
-            {"SOFTWARE_POWER", false},
-            {"TOGGLE_LIGHTS", false},
-            {"CASE_LIGHT_BRIGHTNESS", false},
-            {"EMERGENCY_PARSER", opt_.emergency_parser},
-            {"HOST_ACTION_COMMANDS", opt_.host_action_commands},
-            {"PROMPT_SUPPORT", opt_.prompt_support},
-            {"SDCARD", false},
-            {"REPEAT", false},
-            {"SD_WRITE", false},
-            {"AUTOREPORT_SD_STATUS", false},
-            {"LONG_FILENAME", false},
-            {"LFN_WRITE", false},
-            {"CUSTOM_FIRMWARE_UPLOAD", false},
-            {"EXTENDED_M20", false},
-            {"THERMAL_PROTECTION", true},
-            {"MOTION_MODES", false},
-            {"ARCS", opt_.arcs},
-            {"BABYSTEPPING", false},
-            {"CHAMBER_TEMPERATURE", false},
-            {"COOLER_TEMPERATURE", false},
-            {"MEATPACK", false},
-            {"CONFIG_EXPORT", false},
-        };
-        for (const auto& [name, on] : caps) print(std::string("Cap:") + name + (on ? ":1" : ":0"));
-        // Not a Marlin capability line (Marlin hosts learn ADVANCED_OK from the ok format);
-        // the simulator adds it so a host can also detect it from M115.
-        if (opt_.advanced_ok) print("Cap:ADVANCED_OK:1");
-        break;
-      }
-      case 117:
-        break;  // LCD message: nothing on the serial line
-      case 118: {
-        std::string_view text = args_of(c.cmd);
-        std::string prefix;
-        for (;;) {
-          if (text.substr(0, 3) == "A1 ") {
-            prefix = "//";
-            text.remove_prefix(3);
-          } else if (text.substr(0, 3) == "E1 ") {
-            prefix = "echo:";
-            text.remove_prefix(3);
-          } else {
-            break;
-          }
-        }
-        print(prefix + std::string(text));
-        break;
-      }
-      case 155:
-        if (!opt_.autoreport_temp) {
-          unknown();
-          return true;
-        }
-        autoreport_s_ = p.get('S', 0);
-        next_autoreport_s_ = now_s + autoreport_s_;
-        break;
-      case 410:
-        quickstop();
-        break;
-      case 876:
-        if (p.has('S')) wait_for_user_ = false;
-        break;
-      case 24:
-        if (opt_.host_action_commands) print("//action:resume");
-        break;
-      case 25:
-        if (opt_.prompt_support) {
-          print("//action:prompt_end");
-          print("//action:prompt_begin Pause SD");
-          print("//action:prompt_button Resume");
-          print("//action:prompt_show");
-        }
-        if (opt_.host_action_commands) print("//action:pause");
-        break;
-      case 999:
-        // M999: flush_and_request_resend, then the command's own ok
-        print("Resend: " + std::to_string(last_n_ + 1));
-        print("ok");
-        ++stats_.resends_requested;
-        ++stats_.oks_sent;
-        break;
-      case 31:
-      case 42:
-      case 73:
-      case 75:
-      case 76:
-      case 77:
-      case 92:
-      case 141:
-      case 149:
-      case 201:
-      case 203:
-      case 204:
-      case 205:
-      case 207:
-      case 220:
-      case 221:
-      case 280:
-      case 300:
-      case 302:
-      case 500:
-      case 501:
-      case 502:
-      case 503:
-      case 862:  // M862.x: Prusa's nozzle/model/firmware checks, passed as on a matching board
-      case 900:
-      case 907:
-        break;  // accepted, no effect on what the trace checks
-      default:
-        unknown();
-        return true;
-    }
-    finish(c, now_s);
-    return true;
-  }
-  if (c.letter == 'T') {
-    if (c.code != 0) print("echo:Invalid extruder " + std::to_string(c.code));
-    finish(c, now_s);
-    return true;
-  }
-  unknown();
-  return true;
-}
-
-// Klipper's extended commands that the timers and the position recovery need.
 bool SimFirmware::extended_command(Command& c, double now_s) {
   const std::string_view cmd = c.cmd;
   const auto word_end = cmd.find(' ');
@@ -1061,7 +485,7 @@ bool SimFirmware::step_head(double now_s) {
       case Phase::sync: {
         if (!planner_.empty()) keepalive(c, now_s, planner_.back());
         if (planner_count(now_s) > 0) return false;
-        const Params p = Params::parse(args_of(c.cmd));
+        const SimParams p = SimParams::parse(args_of(c.cmd));
         if (c.letter == 'G' && (c.code == 4 || c.code == 28)) {
           double duration_s = 0;
           if (c.code == 4) {
@@ -1105,7 +529,7 @@ bool SimFirmware::step_head(double now_s) {
         keepalive(c, now_s, c.deadline_s);
         if (now_s < c.deadline_s) return false;
         if (c.code == 28) {
-          const Params p = Params::parse(args_of(c.cmd));
+          const SimParams p = SimParams::parse(args_of(c.cmd));
           const bool all = !p.seen('X') && !p.seen('Y') && !p.seen('Z');
           if (all || p.seen('X')) x_ = 0;
           if (all || p.seen('Y')) y_ = 0;

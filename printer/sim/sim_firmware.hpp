@@ -5,16 +5,19 @@
 #include <deque>
 #include <functional>
 #include <limits>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "printer/marlin_arc.hpp"
 #include "printer/sim/sim_heater.hpp"
 #include "printer/sim/sim_idle_timers.hpp"
 #include "printer/sim/sim_options.hpp"
+#include "printer/sim/sim_params.hpp"
 #include "printer/sim/sim_trace.hpp"
 
 namespace zipfab::printer::sim {
@@ -29,6 +32,9 @@ namespace zipfab::printer::sim {
 //   next_wakeup_s(t)   when run() has something to do without new input (infinity if nothing)
 class SimFirmware {
  public:
+  // What a command's handler did: the ok follows; a wait began; it replied itself.
+  enum class Begun { done, waiting, answered };
+
   using EntrySink = std::function<void(const TraceEntry&)>;
   using EventSink = std::function<void(const TraceEvent&)>;
 
@@ -77,8 +83,41 @@ class SimFirmware {
   void early_command(const std::string& command, double now_s);
 
   // execution
-  bool step_head(double now_s);  // true when the head command finished
-  bool begin(Command& c, double now_s);
+  bool step_head(double now_s);          // true when the head command finished
+  bool begin(Command& c, double now_s);  // printer/sim/sim_commands.cpp
+
+  // The commands (printer/sim/sim_commands.cpp), found by letter and number in one table.
+  using Handler = Begun (SimFirmware::*)(Command&, const SimParams&, double now_s);
+  static const std::map<std::pair<char, int>, Handler>& command_table();
+  Begun unknown_command(Command& c);
+  Begun accept(Command& c, const SimParams& p, double now_s);
+  Begun g_move(Command& c, const SimParams& p, double now_s);
+  Begun g_arc(Command& c, const SimParams& p, double now_s);
+  Begun g_sync(Command& c, const SimParams& p, double now_s);
+  Begun g_absolute(Command& c, const SimParams& p, double now_s);
+  Begun g_relative(Command& c, const SimParams& p, double now_s);
+  Begun g_set_position(Command& c, const SimParams& p, double now_s);
+  Begun m_sync(Command& c, const SimParams& p, double now_s);
+  Begun m_e_mode(Command& c, const SimParams& p, double now_s);
+  Begun m_steppers_on(Command& c, const SimParams& p, double now_s);
+  Begun m_steppers_off(Command& c, const SimParams& p, double now_s);
+  Begun m_inactivity_shutdown(Command& c, const SimParams& p, double now_s);
+  Begun m_idle_timeout(Command& c, const SimParams& p, double now_s);
+  Begun m_quickstop(Command& c, const SimParams& p, double now_s);
+  Begun m_set_temperature(Command& c, const SimParams& p, double now_s);
+  Begun m_wait_temperature(Command& c, const SimParams& p, double now_s);
+  Begun m_report_temperatures(Command& c, const SimParams& p, double now_s);
+  Begun m_autoreport(Command& c, const SimParams& p, double now_s);
+  Begun m_fan(Command& c, const SimParams& p, double now_s);
+  Begun m_break_wait(Command& c, const SimParams& p, double now_s);
+  Begun m_line_number(Command& c, const SimParams& p, double now_s);
+  Begun m_kill(Command& c, const SimParams& p, double now_s);
+  Begun m_position(Command& c, const SimParams& p, double now_s);
+  Begun m_capabilities(Command& c, const SimParams& p, double now_s);
+  Begun m_serial_print(Command& c, const SimParams& p, double now_s);
+  Begun m_prompt_response(Command& c, const SimParams& p, double now_s);
+  Begun m_sd_print(Command& c, const SimParams& p, double now_s);
+  Begun m_restart(Command& c, const SimParams& p, double now_s);
   void finish(Command& c, double now_s, bool send_ok = true);
   void start_wait(Command& c, Phase phase, double now_s, double scale, const char* busy);
   void keepalive(Command& c, double now_s, double end_s = std::numeric_limits<double>::infinity());
