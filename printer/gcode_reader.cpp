@@ -49,6 +49,75 @@ bool is_strict(std::string_view name) {
   return name == "G0" || name == "G1" || name == "G2" || name == "G3" || name == "G92";
 }
 
+// The command part of a line: the comment (after ';', returned in `comment`), a line number
+// ("N12 ") and a checksum ("*71") dropped, trimmed.
+std::string_view command_text(std::string_view line, std::string_view* comment) {
+  std::string_view code = trim(line);
+  if (auto semicolon = code.find(';'); semicolon != std::string_view::npos) {
+    if (comment != nullptr) *comment = trim(code.substr(semicolon + 1));
+    code = code.substr(0, semicolon);
+  }
+  code = trim(code);
+  if (code.empty()) return code;
+  // "N<n> ... *<checksum>" as a host sends it.
+  if (upper(code.front()) == 'N' && code.size() > 1 && (is_digit(code[1]) || code[1] == '-')) {
+    std::size_t i = 1;
+    while (i < code.size() && !is_space(code[i])) ++i;
+    code = trim(code.substr(i));
+  }
+  if (auto star = code.rfind('*'); star != std::string_view::npos)
+    code = trim(code.substr(0, star));
+  return code;
+}
+
+// The name and parameters of a command's text into `out`; false when a move has a malformed
+// number (what could be read is kept).
+bool parse_fields(std::string_view text, GcodeCommand& out) {
+  std::size_t i = 0;
+  const char letter = upper(text[0]);
+  const bool word_command =
+      (letter == 'G' || letter == 'M' || letter == 'T') && text.size() > 1 && is_digit(text[1]);
+  if (!word_command) {
+    // Klipper-style extended command: NAME [KEY=VALUE ...]; the parameters stay text.
+    while (i < text.size() && !is_space(text[i])) out.name += upper(text[i++]);
+    out.rest = trim(text.substr(i));
+    return true;
+  }
+  out.name += letter;
+  i = 1;
+  while (i + 1 < text.size() && text[i] == '0' && is_digit(text[i + 1])) ++i;  // G01 -> G1
+  while (i < text.size() && is_digit(text[i])) out.name += text[i++];
+  if (i + 1 < text.size() && text[i] == '.' && is_digit(text[i + 1])) {
+    out.name += text[i++];
+    while (i < text.size() && is_digit(text[i])) out.name += text[i++];
+  }
+  const std::string_view params = trim(text.substr(i));
+  out.rest = params;
+  if (takes_text(out.name)) return true;
+  const bool strict = is_strict(out.name);
+  bool ok = true;
+  std::size_t p = 0;
+  while (p < params.size()) {
+    if (is_space(params[p])) {
+      ++p;
+      continue;
+    }
+    const char c = params[p];
+    double value = 0;
+    std::size_t used = is_alpha(c) ? parse_number(params.substr(p + 1), value) : 0;
+    if (used > 0) {
+      out.set(upper(c), value);
+      p += 1 + used;
+      continue;
+    }
+    if (strict && is_alpha(c) && p + 1 < params.size() && !is_space(params[p + 1])) ok = false;
+    // A flag without value ("G28 X") or text: skip the word, keep the flag.
+    if (is_alpha(c) && (p + 1 >= params.size() || is_space(params[p + 1]))) out.set_flag(upper(c));
+    while (p < params.size() && !is_space(params[p])) ++p;
+  }
+  return ok;
+}
+
 }  // namespace
 
 std::string_view to_string(MoveKind kind) {
@@ -71,6 +140,13 @@ double GcodeMove::length_xy() const {
   return std::hypot(to.x - from.x, to.y - from.y);
 }
 
+GcodeCommand GcodeCommand::parse(std::string_view line) {
+  GcodeCommand command;
+  const std::string_view code = command_text(line, nullptr);
+  if (!code.empty() && code.front() != '@') command.malformed_ = !parse_fields(code, command);
+  return command;
+}
+
 bool GcodeCommand::axes_given() const {
   return has('X') || has('Y') || has('Z') || has('E');
 }
@@ -87,22 +163,12 @@ const GcodeMove* GcodeReader::read_line(std::string_view line) {
     host_lines_.push_back({line_number_, std::string(trim(text.substr(1))), layer_});
     return nullptr;
   }
-  std::string_view code = text;
-  if (auto semicolon = text.find(';'); semicolon != std::string_view::npos) {
-    code = text.substr(0, semicolon);
-    comment_ = trim(text.substr(semicolon + 1));
+  std::string_view comment;
+  const std::string_view code = command_text(text, &comment);
+  if (!comment.empty() || text.find(';') != std::string_view::npos) {
+    comment_ = comment;
     parse_comment(comment_);
   }
-  code = trim(code);
-  if (code.empty()) return nullptr;
-  // "N<n> ... *<checksum>" as a host sends it.
-  if (upper(code.front()) == 'N' && code.size() > 1 && (is_digit(code[1]) || code[1] == '-')) {
-    std::size_t i = 1;
-    while (i < code.size() && !is_space(code[i])) ++i;
-    code = trim(code.substr(i));
-  }
-  if (auto star = code.rfind('*'); star != std::string_view::npos)
-    code = trim(code.substr(0, star));
   if (code.empty()) return nullptr;
   parse_command(code);
   ++command_count_;
@@ -140,51 +206,10 @@ void GcodeReader::parse_comment(std::string_view comment) {
 }
 
 void GcodeReader::parse_command(std::string_view text) {
-  std::size_t i = 0;
-  const char letter = upper(text[0]);
-  const bool word_command =
-      (letter == 'G' || letter == 'M' || letter == 'T') && text.size() > 1 && is_digit(text[1]);
-  if (!word_command) {
-    // Klipper-style extended command: NAME [KEY=VALUE ...]; the parameters stay text.
-    while (i < text.size() && !is_space(text[i])) command_.name += upper(text[i++]);
-    command_.rest = trim(text.substr(i));
-    return;
-  }
-  command_.name += letter;
-  i = 1;
-  while (i + 1 < text.size() && text[i] == '0' && is_digit(text[i + 1])) ++i;  // G01 -> G1
-  while (i < text.size() && is_digit(text[i])) command_.name += text[i++];
-  if (i + 1 < text.size() && text[i] == '.' && is_digit(text[i + 1])) {
-    command_.name += text[i++];
-    while (i < text.size() && is_digit(text[i])) command_.name += text[i++];
-  }
-  const std::string_view params = trim(text.substr(i));
-  command_.rest = params;
-  if (takes_text(command_.name)) return;
-  const bool strict = is_strict(command_.name);
-  std::size_t p = 0;
-  while (p < params.size()) {
-    if (is_space(params[p])) {
-      ++p;
-      continue;
-    }
-    const char c = params[p];
-    double value = 0;
-    std::size_t used = is_alpha(c) ? parse_number(params.substr(p + 1), value) : 0;
-    if (used > 0) {
-      command_.set(upper(c), value);
-      p += 1 + used;
-      continue;
-    }
-    if (strict && is_alpha(c) && p + 1 < params.size() && !is_space(params[p + 1]))
-      throw GcodeError(
-          "line " + std::to_string(line_number_) + ": bad number in `" + std::string(text) + "`",
-          line_number_);
-    // A flag without value ("G28 X") or text: skip the word, keep the flag.
-    if (is_alpha(c) && (p + 1 >= params.size() || is_space(params[p + 1])))
-      command_.set(upper(c), 0);
-    while (p < params.size() && !is_space(params[p])) ++p;
-  }
+  if (!parse_fields(text, command_))
+    throw GcodeError(
+        "line " + std::to_string(line_number_) + ": bad number in `" + std::string(text) + "`",
+        line_number_);
 }
 
 const GcodeMove* GcodeReader::execute() {

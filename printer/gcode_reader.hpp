@@ -52,30 +52,47 @@ struct GcodeMove {
   double length_xy() const;
 };
 
-// One parsed command word and its numeric parameters.
+// One parsed command word and its numeric parameters: the one G-code tokenizer (GcodeReader,
+// the streamer's modes and temperatures, the Cap:ARCS fallback all read commands with it).
 struct GcodeCommand {
+  // One line as a host or firmware takes it: the comment, a line number ("N12") and a checksum
+  // ("*71") dropped; name upper-cased without leading zeros ("g01" -> "G1"); a letter without a
+  // number ("G28 X") counts as 0. Never throws: a move's malformed number is skipped and
+  // malformed() says so (GcodeReader refuses it). A line without a command (a comment, an '@'
+  // host line) has the name "".
+  static GcodeCommand parse(std::string_view line);
+  bool malformed() const { return malformed_; }
+
   std::string name;  // upper case, leading zeros dropped: "G1", "M104", "G29.1", "SET_IDLE_TIMEOUT"
   std::string rest;  // the text after the name (message of M117, Klipper parameters)
 
-  bool has(char letter) const { return (mask_ >> index(letter)) & 1U; }
+  bool has(char letter) const { return (mask_ >> index(letter)) & 1U; }          // bare letters too
+  bool has_value(char letter) const { return (valued_ >> index(letter)) & 1U; }  // seenval
   double get(char letter, double fallback = 0) const {
     return has(letter) ? values_[index(letter)] : fallback;
   }
   void set(char letter, double value) {
     values_[index(letter)] = value;
     mask_ |= 1U << index(letter);
+    valued_ |= 1U << index(letter);
+  }
+  void set_flag(char letter) {  // a letter without a number: has() and 0, not has_value()
+    values_[index(letter)] = 0;
+    mask_ |= 1U << index(letter);
   }
   void clear() {
     name.clear();
     rest.clear();
-    mask_ = 0;
+    mask_ = valued_ = 0;
+    malformed_ = false;
   }
   bool axes_given() const;  // any of X Y Z E
 
  private:
   static int index(char letter) { return (letter | 0x20) - 'a'; }
   std::array<double, 26> values_{};
-  std::uint32_t mask_ = 0;
+  std::uint32_t mask_ = 0, valued_ = 0;
+  bool malformed_ = false;
 };
 
 // A host-only line (starts with '@', never sent to the printer).

@@ -4,6 +4,7 @@
 
 #include <charconv>
 
+#include "printer/gcode_reader.hpp"
 #include "printer/host_pause_modes.hpp"
 #include "printer/marlin_arc.hpp"
 
@@ -71,11 +72,8 @@ namespace {
 // number out of range, more segments than Marlin counts. Its start must be known to check the
 // length; where it is not (right after G28), what can be checked without it is.
 void check_arc(const std::string& text, const MotionModes& modes, const std::string& where) {
-  if (text.size() < 2 || (text[0] != 'G' && text[0] != 'g')) return;
-  const std::string_view word = std::string_view(text).substr(0, text.find_first_of(" \t"));
-  if (word != "G2" && word != "G3" && word != "g2" && word != "g3" && word != "G02" &&
-      word != "G03")
-    return;
+  const std::string name = GcodeCommand::parse(text).name;
+  if (name != "G2" && name != "G3") return;
   MotionModes known = modes;
   std::string origin = "G92";  // an axis not known yet counts from 0
   if (!modes.x()) origin += " X0";

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/contained.hpp"
+#include "printer/gcode_reader.hpp"
 #include "printer/marlin_arc.hpp"
 #include "printer/reply_parser.hpp"
 #include "profiles/settings.hpp"
@@ -25,15 +26,15 @@ Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));
 }
 
-std::string_view command_word(std::string_view command) {
-  auto end = command.find_first_of(" \t");
-  return command.substr(0, end);
+// The command's name as the one tokenizer reads it ("g01 x5" -> "G1").
+std::string command_word(std::string_view command) {
+  return GcodeCommand::parse(command).name;
 }
 
 // Commands that may keep the firmware from answering for a long time (homing, probing, heat
 // waits, planner drains, dwell, operator waits): the silence timeout does not apply to them.
 bool is_long_command(std::string_view command) {
-  auto word = command_word(command);
+  const std::string word = command_word(command);
   return word == "G28" || word == "G29" || word == "M109" || word == "M190" || word == "M191" ||
          word == "M400" || word == "M0" || word == "M1" || word == "G4" || word == "M600" ||
          word == "M303" || word == "M116" || word == "G34" || word == "M226";
@@ -41,7 +42,7 @@ bool is_long_command(std::string_view command) {
 
 // Waits that M108 (emergency parser) can break.
 bool is_breakable_wait(std::string_view command) {
-  auto word = command_word(command);
+  const std::string word = command_word(command);
   return word == "M109" || word == "M190" || word == "M191" || word == "M0" || word == "M1";
 }
 
@@ -55,9 +56,8 @@ std::shared_ptr<spdlog::logger> logger() {
 
 // G2 or G3 (not G20, G21, G28, ...).
 bool is_arc(std::string_view command) {
-  const std::string_view word = command_word(command);
-  return word == "G2" || word == "G3" || word == "G02" || word == "G03" || word == "g2" ||
-         word == "g3";
+  const std::string word = command_word(command);
+  return word == "G2" || word == "G3";
 }
 
 }  // namespace

@@ -2,31 +2,9 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
+#include "printer/gcode_reader.hpp"
 
 namespace zipfab::printer {
-
-namespace {
-
-// The value of parameter `letter` in a command ("M104 S210 T0", 'S' -> 210).
-std::optional<double> parameter(std::string_view command, char letter) {
-  for (std::size_t i = 1; i < command.size(); ++i) {
-    if (command[i] == letter && (command[i - 1] == ' ' || command[i - 1] == '\t')) {
-      double value = 0;
-      auto begin = command.data() + i + 1;
-      auto [end, error] = std::from_chars(begin, command.data() + command.size(), value);
-      if (error == std::errc() && end != begin) return value;
-    }
-  }
-  return std::nullopt;
-}
-
-bool is_command(std::string_view command, std::string_view code) {
-  return command.starts_with(code) && (command.size() == code.size() ||
-                                       command[code.size()] == ' ' || command[code.size()] == '\t');
-}
-
-}  // namespace
 
 void TemperatureTracker::update(const Temperatures& temperatures, Clock::time_point now) {
   for (const auto& reading : temperatures.heaters) {
@@ -39,17 +17,19 @@ void TemperatureTracker::update(const Temperatures& temperatures, Clock::time_po
 }
 
 void TemperatureTracker::note_command(std::string_view command) {
+  const GcodeCommand c = GcodeCommand::parse(command);
   std::string heater;
-  if (is_command(command, "M104") || is_command(command, "M109")) {
+  if (c.name == "M104" || c.name == "M109") {
     heater = "T";
-  } else if (is_command(command, "M140") || is_command(command, "M190")) {
+  } else if (c.name == "M140" || c.name == "M190") {
     heater = "B";
   } else {
     return;
   }
-  auto target = parameter(command, 'S');
-  if (!target) target = parameter(command, 'R');
-  if (target) heaters_[heater].target_c = *target;
+  if (c.has_value('S'))
+    heaters_[heater].target_c = c.get('S');
+  else if (c.has_value('R'))
+    heaters_[heater].target_c = c.get('R');
 }
 
 HeaterState TemperatureTracker::get(const std::string& name) const {

@@ -129,6 +129,23 @@ TEST(MotionModes, TracksModesAndFeed) {
   EXPECT_TRUE(modes.relative_e());
 }
 
+TEST(MotionModes, ReadsCommandsWithTheOneTokenizer) {
+  // Packed and lower-case words, leading zeros: as GcodeReader (and Marlin) read them.
+  printer::MotionModes modes;
+  modes.note_command("g92 x0 y0 z0 e0");
+  modes.note_command("G01X10.5Y-2E1.25F1200");
+  EXPECT_DOUBLE_EQ(*modes.x(), 10.5);
+  EXPECT_DOUBLE_EQ(*modes.y(), -2);
+  EXPECT_DOUBLE_EQ(*modes.e(), 1.25);
+  EXPECT_DOUBLE_EQ(modes.feed_mm_min(), 1200);
+  modes.note_command("G28 X");  // homes X only: X unknown, the rest kept
+  EXPECT_FALSE(modes.x());
+  EXPECT_DOUBLE_EQ(*modes.y(), -2);
+  modes.note_command("G1 X5 Yfoo");  // a malformed Y is skipped, X still read
+  EXPECT_DOUBLE_EQ(*modes.x(), 5);
+  EXPECT_DOUBLE_EQ(*modes.y(), -2);
+}
+
 TEST(TemperatureTracker, TargetsFromCommandsAndReports) {
   printer::TemperatureTracker temps;
   temps.note_command("M104 S210");

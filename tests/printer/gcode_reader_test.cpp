@@ -127,6 +127,32 @@ TEST(GcodeReader, MalformedMoveNamesTheLine) {
   }
 }
 
+TEST(GcodeCommand, ParseIsTheOneTokenizerAndNeverThrows) {
+  auto c = GcodeCommand::parse("N12 g01x5.5Y-3 e.2 F1800*71 ; comment");
+  EXPECT_EQ(c.name, "G1");
+  EXPECT_DOUBLE_EQ(c.get('X'), 5.5);
+  EXPECT_DOUBLE_EQ(c.get('Y'), -3);
+  EXPECT_DOUBLE_EQ(c.get('E'), 0.2);
+  EXPECT_DOUBLE_EQ(c.get('F'), 1800);
+  EXPECT_FALSE(c.malformed());
+  // A bare letter is a flag: there (G28 X), 0, but not a value (M104 S sets nothing).
+  c = GcodeCommand::parse("M104 S T0");
+  EXPECT_TRUE(c.has('S'));
+  EXPECT_FALSE(c.has_value('S'));
+  EXPECT_TRUE(c.has_value('T'));
+  // A malformed number in a move: skipped, and said, where GcodeReader throws.
+  c = GcodeCommand::parse("G1 X5 Yfoo E1");
+  EXPECT_TRUE(c.malformed());
+  EXPECT_DOUBLE_EQ(c.get('X'), 5);
+  EXPECT_DOUBLE_EQ(c.get('E'), 1);
+  EXPECT_FALSE(c.has('Y'));
+  EXPECT_EQ(GcodeCommand::parse("SET_IDLE_TIMEOUT TIMEOUT=600").name, "SET_IDLE_TIMEOUT");
+  EXPECT_EQ(GcodeCommand::parse("M117 G1 X5 done").rest, "G1 X5 done");
+  EXPECT_EQ(GcodeCommand::parse("; only a comment").name, "");
+  EXPECT_EQ(GcodeCommand::parse("@pause mesh layer=2").name, "");
+  EXPECT_EQ(GcodeCommand::parse("").name, "");
+}
+
 TEST(GcodeReader, HostLinesAreRecordedNotExecuted) {
   GcodeReader reader;
   moves_of(reader, ";LAYER:0\nG1 X1 Y1 E1\n;LAYER:1\n@pause mesh layer=1 z=0.600\nG1 X2 Y2 E2\n");
