@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 
 #include "core/input_error.hpp"
@@ -418,23 +419,9 @@ MeshEmbedder::MeshEmbedder(EmbedOptions options) : options_(std::move(options)) 
 
 namespace {
 
-// Three passes over the lines (slicer, layers, output); `for_each_line(f)` calls f(line) for
-// every input line in order, `sink(line)` takes every output line.
-template <class ForEachLine, class Sink>
-EmbedReport embed_lines(const EmbedOptions& options, ForEachLine&& for_each_line, Sink&& sink) {
-  const double thickness = options.mesh_thickness;
-  EmbedReport report;
-  SlicerDetector detector;
-  std::string ending;  // "\r" when the file's lines end in "\r\n"; inserted lines copy it
-  for_each_line([&](const std::string& line) {
-    if (report.lines_in++ == 0 && !line.empty() && line.back() == '\r') ending = "\r";
-    detector.add_line(line);
-  });
-  report.source = detector.result();
-  report.pause_mode = options.pause.mode;
-  const SlicerConventions& conventions = report.source;
-
-  const Analysis analysis = analyse(for_each_line, conventions);
+// The layers as a mesh print needs them: something extrudes, one object after another is
+// refused (it cannot share a mesh), and the file has no mesh pause of its own yet.
+void check_layers(const Analysis& analysis, const SlicerConventions& conventions) {
   if (analysis.commands == 0) throw InputError("not G-code: no G-code commands found");
   const auto& layers = analysis.layers;
   const bool any_extrusion =
@@ -466,11 +453,14 @@ EmbedReport embed_lines(const EmbedOptions& options, ForEachLine&& for_each_line
     throw InputError(fmt::format(
         "line {}: the file already has a mesh pause (slice it without a mesh, then embed)",
         *analysis.mesh_pause_line));
-  report.layer_count = static_cast<int>(std::count_if(
-      layers.begin(), layers.end(), [](const auto& layer) { return layer.extrudes(); }));
-  report.firmware_retraction = analysis.firmware_retraction;
+}
 
-  const Choice choice = choose_layers(analysis, options);
+// The bonding layer's height, the gap the mesh lies in and the flow through it, into the
+// report (with its warnings); returns the flow.
+double plan_bonding(const Analysis& analysis, const Choice& choice, const EmbedOptions& options,
+                    EmbedReport& report) {
+  const auto& layers = analysis.layers;
+  const double thickness = options.mesh_thickness;
   const LayerInfo& pause = layers[choice.pause_slot];
   const LayerInfo& bonding = layers[choice.bonding_slot];
   report.pause_layer = pause.index;
@@ -520,7 +510,257 @@ EmbedReport embed_lines(const EmbedOptions& options, ForEachLine&& for_each_line
   const double flow = (1 + thickness / height) * options.mesh_bond_factor;
   report.bonding_flow = flow;
   report.bonding_z = bonding.z() + (options.insert_gap ? thickness : 0);
+  return flow;
+}
 
+// The last pass: every source line, rewritten where the mesh print needs it (E scaled in the
+// bonding layer, Z lifted over an inserted gap), with the pause inserted after the pause
+// layer's last extrusion and E re-based after the bonding layer.
+class EmbedWriter {
+ public:
+  using Sink = std::function<void(std::string)>;
+
+  EmbedWriter(const EmbedOptions& options, const Analysis& analysis, const Choice& choice,
+              const SlicerConventions& conventions, FirmwarePauseOptions pause_options,
+              std::string ending, EmbedReport& report, Sink sink)
+      : options_(options),
+        analysis_(analysis),
+        choice_(choice),
+        conventions_(conventions),
+        pause_options_(std::move(pause_options)),
+        ending_(std::move(ending)),
+        report_(report),
+        sink_(std::move(sink)),
+        tracker_(conventions.markers),
+        pause_(analysis.layers[choice.pause_slot]),
+        bonding_(analysis.layers[choice.bonding_slot]),
+        flow_(report.bonding_flow) {
+    for (const auto& layer : analysis.layers)
+      if (layer.extrudes()) top_z_ = std::max(top_z_, layer.z());
+  }
+
+  void line(const std::string& line) {
+    ++n_;
+    const GcodeMove* move = reader_.read_line(line);
+    tracker_.update(reader_, move);
+    const GcodeCommand& command = reader_.command();
+    const std::string& name = command.name;
+    std::string text = line;
+    note_hotend(command);
+    if (name == "M83" && offset_ != 0) rebase(n_ - 1);
+    if (is_move_command(name) && command.has('E'))
+      scale_e(command, move, text);
+    else if (name == "G92")
+      set_e(command);
+    if (options_.insert_gap && paused_) lift_z(command, line, text);
+    if (text != line) ++report_.lines_changed;
+    emit(std::move(text));
+    if (n_ == pause_.last_extrusion_line) pause_here();
+    if (n_ == bonding_.last_e_line && offset_ != 0) rebase(n_);
+  }
+
+  // After the last line: the figures and the warnings only the whole pass can give.
+  void finish() {
+    if (offset_ != 0) throw std::logic_error("mesh embedder: E offset left at the end");
+    report_.e_added_mm = static_cast<double>(added_) / e_scale;
+    report_.lines_out = lines_out_;
+    for (const auto& [type, feature] : report_.bonding_features)
+      if (feature.feature_class == FeatureClass::unknown)
+        report_.warnings.push_back(fmt::format(
+            "bonding layer {}: feature type `{}` ({} moves) is not one zipfab knows; scaled",
+            bonding_.index, type, feature.moves));
+    std::string bridges;
+    for (const auto& [type, feature] : report_.bonding_features)
+      if (SlicerConventions::is_bridge(type))
+        bridges += (bridges.empty() ? "`" : ", `") + type + "`";
+    if (!bridges.empty())
+      report_.warnings.push_back(fmt::format(
+          "bonding layer {} is printed as a bridge ({}): the slicer's bridge flow is scaled by "
+          "the bonding flow on top, and overhang perimeters are kept like the outer wall; for a "
+          "gap in the model prefer a slicer that prints that layer normally, or slice without the "
+          "gap and use --insert-gap",
+          bonding_.index, bridges));
+    if (none_moves_ > 0 && conventions_.has_feature_types)
+      report_.warnings.push_back(fmt::format(
+          "bonding layer {}: {} extrusion moves without a feature type (lines {}–{}); scaled",
+          bonding_.index, none_moves_, none_first_, none_last_));
+  }
+
+ private:
+  void emit(std::string line) {
+    ++lines_out_;
+    sink_(std::move(line));
+  }
+  void insert(std::string line) {
+    emit(std::move(line) + ending_);
+    ++report_.lines_inserted;
+  }
+  void rebase(std::size_t after_line) {
+    insert("G92 E" + e_steps_text(source_e_));
+    offset_ = 0;
+    report_.rebase_after_line = after_line;
+  }
+
+  // The print's last hotend target, for a firmware pause's reheat.
+  void note_hotend(const GcodeCommand& command) {
+    const std::string& name = command.name;
+    if ((name == "M104" || name == "M109") && command.get('S') > 0 &&
+        (!command.has('T') || command.get('T') == 0))
+      hotend_c_ = command.get('S');
+    if (name == "M568" && command.get('P') == 0 && command.get('S') > 0)
+      hotend_c_ = command.get('S');
+  }
+
+  void scale_e(const GcodeCommand& command, const GcodeMove* move, std::string& text) {
+    const std::int64_t word = to_scaled(command.get('E'), GcodeFormat::e_decimals);
+    const bool relative = reader_.relative_e();
+    const std::int64_t delta = relative ? word : word - source_e_;
+    source_e_ = relative ? source_e_ + word : word;
+    std::int64_t new_delta = delta;
+    const bool in_bonding = tracker_.slot() == static_cast<int>(choice_.bonding_slot);
+    if (in_bonding && move != nullptr && move->kind == MoveKind::extrusion) {
+      const std::string type(move->feature);
+      const FeatureClass feature_class = conventions_.classify(type);
+      auto& feature = report_.bonding_features[type];
+      feature.feature_class = feature_class;
+      feature.scaled = feature_class == FeatureClass::part ||
+                       feature_class == FeatureClass::unknown ||
+                       feature_class == FeatureClass::none;
+      if (feature.scaled) new_delta = std::llround(static_cast<double>(delta) * flow_);
+      ++feature.moves;
+      feature.filament_before_mm += static_cast<double>(delta) / e_scale;
+      feature.filament_after_mm += static_cast<double>(new_delta) / e_scale;
+      if (feature_class == FeatureClass::none) {
+        if (none_moves_++ == 0) none_first_ = n_;
+        none_last_ = n_;
+      }
+    }
+    added_ += new_delta - delta;
+    if (relative) {
+      if (new_delta != delta) replace_number(text, 'E', e_steps_text(new_delta));
+    } else {
+      offset_ += new_delta - delta;
+      if (offset_ != 0) replace_number(text, 'E', e_steps_text(source_e_ + offset_));
+    }
+  }
+
+  void set_e(const GcodeCommand& command) {
+    if (!command.axes_given()) {
+      source_e_ = 0;
+      offset_ = 0;
+    } else if (command.has('E')) {
+      source_e_ = to_scaled(command.get('E'), GcodeFormat::e_decimals);
+      offset_ = 0;
+    }
+  }
+
+  void lift_z(const GcodeCommand& command, const std::string& line, std::string& text) {
+    const double thickness = options_.mesh_thickness;
+    if (is_move_command(command.name) && command.has('Z') && !reader_.relative_xyz()) {
+      const double z = command.get('Z');
+      // In the end G-code only what would come down into the lifted print is lifted; parking
+      // moves above it stay where the slicer put them.
+      const bool end_block = n_ > analysis_.last_extrusion_line;
+      if (!end_block || z < top_z_ + thickness - 1e-9) {
+        const double lifted = z + thickness;
+        if (lifted > options_.max_height + 1e-9)
+          throw InputError(fmt::format(
+              "line {}: lifting Z {} by the mesh thickness gives {}, above the printer's "
+              "max_height {}",
+              n_, xyz_text(z), xyz_text(lifted), xyz_text(options_.max_height)));
+        replace_number(text, 'Z', xyz_text(lifted));
+        ++report_.z_lifted_lines;
+      }
+    } else if (command.name.empty() && reader_.comment().starts_with("Z:") &&
+               trim(line).starts_with(';')) {
+      double z = 0;
+      if (parse_real(std::string_view(reader_.comment()).substr(2), z)) {
+        text = same_ending(line, ";Z:" + xyz_text(z + thickness));
+        ++report_.z_lifted_lines;
+      }
+    }
+  }
+
+  void pause_here() {
+    if (reader_.relative_xyz())
+      throw InputError(fmt::format(
+          "line {}: the file moves in relative coordinates (G91) at the end of layer {}; the "
+          "mesh pause needs absolute coordinates there",
+          n_, pause_.index));
+    paused_ = true;
+    insert("; zipfab embed: pause for the mesh (" + options_.mesh_name + ") after layer " +
+           std::to_string(pause_.index) + " at Z " + xyz_text(pause_.z()) + "; layer " +
+           std::to_string(bonding_.index) + " bonds through it at " + percent_text(flow_) +
+           " flow");
+    report_.pause_output_line = lines_out_ + 1;
+    if (pause_options_.mode == PauseMode::host) {
+      std::string marker = "@pause mesh layer=" + std::to_string(pause_.index) + " z=";
+      append_fixed_untrimmed(marker, to_scaled(pause_.z(), 3), 3);
+      insert(std::move(marker));
+      return;
+    }
+    PauseState state;
+    state.x = reader_.position().x;
+    state.y = reader_.position().y;
+    state.z = reader_.position().z;
+    state.e = static_cast<double>(source_e_ + offset_) / e_scale;
+    state.relative_e = reader_.relative_e();
+    state.feed_mm_s = reader_.feed_mm_min() / 60.0;
+    FirmwarePauseOptions here = pause_options_;
+    if (hotend_c_ > 0) here.hotend_temperature_c = hotend_c_;
+    insert(";PAUSE:mesh after_layer=" + std::to_string(pause_.index) +
+           " z=" + xyz_text(pause_.z()) + " mode=" + std::string(to_string(here.mode)));
+    const PauseSequence sequence = firmware_pause_sequence(here, state);
+    for (const auto* part : {&sequence.park, &sequence.pause, &sequence.resume})
+      for (const auto& command_line : *part) insert(command_line);
+  }
+
+  const EmbedOptions& options_;
+  const Analysis& analysis_;
+  const Choice& choice_;
+  const SlicerConventions& conventions_;
+  const FirmwarePauseOptions pause_options_;
+  const std::string ending_;
+  EmbedReport& report_;
+  Sink sink_;
+  GcodeReader reader_;
+  LayerTracker tracker_;
+  const LayerInfo& pause_;
+  const LayerInfo& bonding_;
+  const double flow_;
+  double top_z_ = 0;  // of the source's printed layers
+  std::size_t n_ = 0, lines_out_ = 0;
+  std::int64_t source_e_ = 0;  // the source's E counter, in steps of the format
+  std::int64_t offset_ = 0;    // output E minus source E (absolute E, not yet re-based)
+  std::int64_t added_ = 0;
+  double hotend_c_ = 0;  // the print's last hotend target
+  bool paused_ = false;
+  std::size_t none_first_ = 0, none_last_ = 0, none_moves_ = 0;
+};
+
+// Three passes over the lines (slicer, layers, output); `for_each_line(f)` calls f(line) for
+// every input line in order, `sink(line)` takes every output line.
+template <class ForEachLine, class Sink>
+EmbedReport embed_lines(const EmbedOptions& options, ForEachLine&& for_each_line, Sink&& sink) {
+  EmbedReport report;
+  SlicerDetector detector;
+  std::string ending;  // "\r" when the file's lines end in "\r\n"; inserted lines copy it
+  for_each_line([&](const std::string& line) {
+    if (report.lines_in++ == 0 && !line.empty() && line.back() == '\r') ending = "\r";
+    detector.add_line(line);
+  });
+  report.source = detector.result();
+  report.pause_mode = options.pause.mode;
+  const SlicerConventions& conventions = report.source;
+
+  const Analysis analysis = analyse(for_each_line, conventions);
+  check_layers(analysis, conventions);
+  const auto& layers = analysis.layers;
+  report.layer_count = static_cast<int>(std::count_if(
+      layers.begin(), layers.end(), [](const auto& layer) { return layer.extrudes(); }));
+  report.firmware_retraction = analysis.firmware_retraction;
+  const Choice choice = choose_layers(analysis, options);
+  plan_bonding(analysis, choice, options, report);
   for (const auto& [line, what] : analysis.pauses)
     report.warnings.push_back(
         fmt::format("line {}: the file already pauses here ({}); that pause stays", line, what));
@@ -528,185 +768,15 @@ EmbedReport embed_lines(const EmbedOptions& options, ForEachLine&& for_each_line
     report.warnings.push_back(
         "the file has no feature types (;TYPE:): the outer wall cannot be told apart, so every "
         "extrusion of the bonding layer is scaled");
-
-  double top_z = 0;  // of the source's printed layers
-  for (const auto& layer : layers)
-    if (layer.extrudes()) top_z = std::max(top_z, layer.z());
-
   FirmwarePauseOptions pause_options = options.pause;
   if (options.flavour_from_file && conventions.flavour)
     pause_options.flavour = *conventions.flavour;
   report.flavour = pause_options.flavour;
 
-  // Last pass: the same reading, now writing.
-  std::size_t lines_out = 0;
-  auto emit = [&](std::string line) {
-    ++lines_out;
-    sink(std::move(line));
-  };
-  GcodeReader reader;
-  LayerTracker tracker(conventions.markers);
-  std::int64_t source_e = 0;  // the source's E counter, in steps of the format
-  std::int64_t offset = 0;    // output E minus source E (absolute E, not yet re-based)
-  std::int64_t added = 0;
-  double hotend_c = 0;  // the print's last hotend target
-  bool paused = false;
-  std::size_t none_first = 0, none_last = 0, none_moves = 0;
-  auto insert = [&](std::string line) {
-    emit(std::move(line) + ending);
-    ++report.lines_inserted;
-  };
-  auto rebase = [&](std::size_t after_line) {
-    insert("G92 E" + e_steps_text(source_e));
-    offset = 0;
-    report.rebase_after_line = after_line;
-  };
-
-  std::size_t n = 0;
-  for_each_line([&](const std::string& line) {
-    ++n;
-    const GcodeMove* move = reader.read_line(line);
-    tracker.update(reader, move);
-    const GcodeCommand& command = reader.command();
-    const std::string& name = command.name;
-    const bool in_bonding = tracker.slot() == static_cast<int>(choice.bonding_slot);
-    std::string text = line;
-
-    if ((name == "M104" || name == "M109") && command.get('S') > 0 &&
-        (!command.has('T') || command.get('T') == 0))
-      hotend_c = command.get('S');
-    if (name == "M568" && command.get('P') == 0 && command.get('S') > 0)
-      hotend_c = command.get('S');
-    if (name == "M83" && offset != 0) rebase(n - 1);
-
-    if (is_move_command(name) && command.has('E')) {
-      const std::int64_t word = to_scaled(command.get('E'), GcodeFormat::e_decimals);
-      const bool relative = reader.relative_e();
-      const std::int64_t delta = relative ? word : word - source_e;
-      source_e = relative ? source_e + word : word;
-      std::int64_t new_delta = delta;
-      if (in_bonding && move != nullptr && move->kind == MoveKind::extrusion) {
-        const std::string type(move->feature);
-        const FeatureClass feature_class = conventions.classify(type);
-        auto& feature = report.bonding_features[type];
-        feature.feature_class = feature_class;
-        feature.scaled = feature_class == FeatureClass::part ||
-                         feature_class == FeatureClass::unknown ||
-                         feature_class == FeatureClass::none;
-        if (feature.scaled) new_delta = std::llround(static_cast<double>(delta) * flow);
-        ++feature.moves;
-        feature.filament_before_mm += static_cast<double>(delta) / e_scale;
-        feature.filament_after_mm += static_cast<double>(new_delta) / e_scale;
-        if (feature_class == FeatureClass::none) {
-          if (none_moves++ == 0) none_first = n;
-          none_last = n;
-        }
-      }
-      added += new_delta - delta;
-      if (relative) {
-        if (new_delta != delta) replace_number(text, 'E', e_steps_text(new_delta));
-      } else {
-        offset += new_delta - delta;
-        if (offset != 0) replace_number(text, 'E', e_steps_text(source_e + offset));
-      }
-    } else if (name == "G92") {
-      if (!command.axes_given()) {
-        source_e = 0;
-        offset = 0;
-      } else if (command.has('E')) {
-        source_e = to_scaled(command.get('E'), GcodeFormat::e_decimals);
-        offset = 0;
-      }
-    }
-
-    if (options.insert_gap && paused) {
-      if (is_move_command(name) && command.has('Z') && !reader.relative_xyz()) {
-        const double z = command.get('Z');
-        // In the end G-code only what would come down into the lifted print is lifted; parking
-        // moves above it stay where the slicer put them.
-        const bool end_block = n > analysis.last_extrusion_line;
-        if (!end_block || z < top_z + thickness - 1e-9) {
-          const double lifted = z + thickness;
-          if (lifted > options.max_height + 1e-9)
-            throw InputError(fmt::format(
-                "line {}: lifting Z {} by the mesh thickness gives {}, above the printer's "
-                "max_height {}",
-                n, xyz_text(z), xyz_text(lifted), xyz_text(options.max_height)));
-          replace_number(text, 'Z', xyz_text(lifted));
-          ++report.z_lifted_lines;
-        }
-      } else if (name.empty() && reader.comment().starts_with("Z:") &&
-                 trim(line).starts_with(';')) {
-        double z = 0;
-        if (parse_real(std::string_view(reader.comment()).substr(2), z)) {
-          text = same_ending(line, ";Z:" + xyz_text(z + thickness));
-          ++report.z_lifted_lines;
-        }
-      }
-    }
-
-    if (text != line) ++report.lines_changed;
-    emit(std::move(text));
-
-    if (n == pause.last_extrusion_line) {
-      if (reader.relative_xyz())
-        throw InputError(fmt::format(
-            "line {}: the file moves in relative coordinates (G91) at the end of layer {}; the "
-            "mesh pause needs absolute coordinates there",
-            n, pause.index));
-      paused = true;
-      std::string note = "; zipfab embed: pause for the mesh (" + options.mesh_name +
-                         ") after layer " + std::to_string(pause.index) + " at Z " +
-                         xyz_text(pause.z()) + "; layer " + std::to_string(bonding.index) +
-                         " bonds through it at " + percent_text(flow) + " flow";
-      insert(std::move(note));
-      report.pause_output_line = lines_out + 1;
-      if (pause_options.mode == PauseMode::host) {
-        std::string marker = "@pause mesh layer=" + std::to_string(pause.index) + " z=";
-        append_fixed_untrimmed(marker, to_scaled(pause.z(), 3), 3);
-        insert(std::move(marker));
-      } else {
-        PauseState state;
-        state.x = reader.position().x;
-        state.y = reader.position().y;
-        state.z = reader.position().z;
-        state.e = static_cast<double>(source_e + offset) / e_scale;
-        state.relative_e = reader.relative_e();
-        state.feed_mm_s = reader.feed_mm_min() / 60.0;
-        FirmwarePauseOptions here = pause_options;
-        if (hotend_c > 0) here.hotend_temperature_c = hotend_c;
-        insert(";PAUSE:mesh after_layer=" + std::to_string(pause.index) +
-               " z=" + xyz_text(pause.z()) + " mode=" + std::string(to_string(here.mode)));
-        const PauseSequence sequence = firmware_pause_sequence(here, state);
-        for (const auto* part : {&sequence.park, &sequence.pause, &sequence.resume})
-          for (const auto& command_line : *part) insert(command_line);
-      }
-    }
-    if (n == bonding.last_e_line && offset != 0) rebase(n);
-  });
-  if (offset != 0) throw std::logic_error("mesh embedder: E offset left at the end");
-
-  report.e_added_mm = static_cast<double>(added) / e_scale;
-  report.lines_out = lines_out;
-  for (const auto& [type, feature] : report.bonding_features)
-    if (feature.feature_class == FeatureClass::unknown)
-      report.warnings.push_back(fmt::format(
-          "bonding layer {}: feature type `{}` ({} moves) is not one zipfab knows; scaled",
-          bonding.index, type, feature.moves));
-  std::string bridges;
-  for (const auto& [type, feature] : report.bonding_features)
-    if (SlicerConventions::is_bridge(type)) bridges += (bridges.empty() ? "`" : ", `") + type + "`";
-  if (!bridges.empty())
-    report.warnings.push_back(fmt::format(
-        "bonding layer {} is printed as a bridge ({}): the slicer's bridge flow is scaled by the "
-        "bonding flow on top, and overhang perimeters are kept like the outer wall; for a gap in "
-        "the model prefer a slicer that prints that layer normally, or slice without the gap and "
-        "use --insert-gap",
-        bonding.index, bridges));
-  if (none_moves > 0 && conventions.has_feature_types)
-    report.warnings.push_back(fmt::format(
-        "bonding layer {}: {} extrusion moves without a feature type (lines {}–{}); scaled",
-        bonding.index, none_moves, none_first, none_last));
+  EmbedWriter writer(options, analysis, choice, conventions, pause_options, ending, report,
+                     [&sink](std::string line) { sink(std::move(line)); });
+  for_each_line([&](const std::string& line) { writer.line(line); });
+  writer.finish();
   return report;
 }
 
