@@ -12,18 +12,6 @@
 
 namespace zipfab::printer::sim {
 
-namespace {
-
-constexpr const char* kBusyProcessing = "busy: processing";
-
-std::string fixed2(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
-
-}  // namespace
-
 using Begun = SimFirmware::Begun;
 
 const std::map<std::pair<char, int>, SimFirmware::Handler>& SimFirmware::command_table() {

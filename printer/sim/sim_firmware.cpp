@@ -15,14 +15,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Marlin 2.x strings (Marlin/src/core/language.h): hosts look for them, keep them exact.
 constexpr const char* kErrKilled = "Error:Printer halted. kill() called!";
-constexpr const char* kBusyProcessing = "busy: processing";
 constexpr const char* kBusyPausedForUser = "busy: paused for user";
-
-std::string fixed2(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
 
 }  // namespace
 

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
@@ -54,5 +55,15 @@ inline std::string_view args_of(std::string_view cmd) {
   while (!cmd.empty() && cmd.front() == ' ') cmd.remove_prefix(1);
   return cmd;
 }
+
+// A number as Marlin prints positions and temperatures ("%.2f").
+inline std::string fixed2(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+
+// Marlin's busy text while a command works (Marlin/src/core/language.h).
+inline constexpr const char* kBusyProcessing = "busy: processing";
 
 }  // namespace zipfab::printer::sim
