@@ -17,14 +17,9 @@ namespace {
 void add_arc(GcodeTimeEstimate& estimate, const GcodeMove& move, const GcodeCommand& command) {
   const ArcAxes start{move.from.x, move.from.y, move.from.z, 0};
   const ArcAxes target{move.to.x, move.to.y, move.to.z, move.delta_e};
-  const bool clockwise = command.name == "G2";
-  std::optional<MarlinArc> arc;
-  if (command.has('I') || command.has('J'))
-    arc = MarlinArc{start, target, command.get('I'), command.get('J'), clockwise};
-  else if (command.has('R') && command.get('R') != 0)
-    arc = MarlinArc::from_radius(start, target, command.get('R'), clockwise);
+  const auto arc = MarlinArc::from_words(start, target, command.name == "G2", command);
   const double feed_mm_s = move.feed_mm_min / 60.0;
-  if (arc && arc->segment_count() <= MarlinArc::max_segments) {
+  if (arc && arc->fits_firmware()) {
     ArcAxes at = start;
     for (const auto& p : arc->segments()) {
       estimate.add_move(p.x - at.x, p.y - at.y, p.z - at.z, p.e - at.e, feed_mm_s);

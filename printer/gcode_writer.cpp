@@ -272,10 +272,9 @@ class GcodeWriteSession {
     if (w_.arc_fitting_)
       for (std::size_t i = 0; i < layer.paths.size(); ++i) fit_path(layer.paths[i], fitted_[i]);
     const LayerSlowdown slow = LayerSlowdown::of(
-        layer, [&](const geometry::ExtrusionPath& path) { return speed_of(path, first); },
-        [&](const geometry::ExtrusionPath& path) {
-          const auto index = static_cast<std::size_t>(&path - layer.paths.data());
-          return w_.arc_fitting_ ? fitted_[index].size() : path.points.size();
+        layer, [&](std::size_t index) { return speed_of(layer.paths[index], first); },
+        [&](std::size_t index) {
+          return w_.arc_fitting_ ? fitted_[index].size() : layer.paths[index].points.size();
         },
         {w_.min_layer_time_s_, w_.travel_speed_mm_s_, w_.link_lines_s_});
     for (std::size_t index = 0; index < layer.paths.size(); ++index) {

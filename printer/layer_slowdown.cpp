@@ -10,14 +10,14 @@ double LayerSlowdown::speed(double feature_mm_s, double min_mm_s) const {
                   feature_mm_s * link);
 }
 
-LayerSlowdown LayerSlowdown::of(
-    const geometry::LayerToolpaths& layer,
-    const std::function<double(const geometry::ExtrusionPath&)>& speed_of,
-    const std::function<std::size_t(const geometry::ExtrusionPath&)>& moves_of,
-    const Rules& rules) {
+LayerSlowdown LayerSlowdown::of(const geometry::LayerToolpaths& layer,
+                                const std::function<double(std::size_t)>& speed_of,
+                                const std::function<std::size_t(std::size_t)>& moves_of,
+                                const Rules& rules) {
   double extrude_s = 0, travel_mm = 0, lines = 3;  // Z move, G92 E0, fan or temperature
   const geometry::Point2* end = nullptr;
-  for (const auto& path : layer.paths) {
+  for (std::size_t index = 0; index < layer.paths.size(); ++index) {
+    const auto& path = layer.paths[index];
     const auto& points = path.points;
     if (points.size() < 2) continue;
     double length = 0;
@@ -25,8 +25,8 @@ LayerSlowdown LayerSlowdown::of(
       length += std::hypot(points[i].x - points[i - 1].x, points[i].y - points[i - 1].y);
     if (path.closed && points.size() >= 3)
       length += std::hypot(points.front().x - points.back().x, points.front().y - points.back().y);
-    extrude_s += length / speed_of(path);
-    lines += static_cast<double>(moves_of(path)) + 3;  // moves, travel, retract, unretract
+    extrude_s += length / speed_of(index);
+    lines += static_cast<double>(moves_of(index)) + 3;  // moves, travel, retract, unretract
     if (end != nullptr)
       travel_mm += std::hypot(points.front().x - end->x, points.front().y - end->y);
     end = path.closed ? &points.front() : &points.back();

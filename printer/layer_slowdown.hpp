@@ -28,14 +28,13 @@ struct LayerSlowdown {
   // The speed a path of `feature_mm_s` is written at.
   double speed(double feature_mm_s, double min_mm_s) const;
 
-  // `speed_of`: each path's extrusion speed before any slow-down; `moves_of`: the extrusion
+  // `speed_of(i)`: path i's extrusion speed before any slow-down; `moves_of(i)`: the extrusion
   // lines it is written in (its segments, or fewer with arcs). Each path adds three lines more
   // (travel, retraction, unretraction), each layer three (Z, G92 E0, fan or temperature).
-  static LayerSlowdown of(
-      const geometry::LayerToolpaths& layer,
-      const std::function<double(const geometry::ExtrusionPath&)>& speed_of,
-      const std::function<std::size_t(const geometry::ExtrusionPath&)>& moves_of,
-      const Rules& rules);
+  static LayerSlowdown of(const geometry::LayerToolpaths& layer,
+                          const std::function<double(std::size_t)>& speed_of,
+                          const std::function<std::size_t(std::size_t)>& moves_of,
+                          const Rules& rules);
 };
 
 }  // namespace zipfab::printer

@@ -19,6 +19,18 @@ bool near(double a, double b) {
   return std::fabs(a - b) < 1e-6;
 }  // Marlin's NEAR
 
+// The command as the host reads it (a malformed number refused, with the reader's words).
+std::optional<GcodeCommand> read_command(std::string_view command, std::string& error) {
+  GcodeReader reader;
+  try {
+    reader.read_line(command);
+  } catch (const GcodeError& e) {
+    error = e.what();
+    return std::nullopt;
+  }
+  return reader.command();
+}
+
 }  // namespace
 
 std::optional<MarlinArc> MarlinArc::from_radius(const ArcAxes& start, const ArcAxes& target,
@@ -91,14 +103,13 @@ std::vector<ArcAxes> MarlinArc::segments(const MarlinArcOptions& options) const 
 
 std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const MotionModes& modes,
                                                  std::string& error) {
-  GcodeReader reader;
-  try {
-    reader.read_line(command);
-  } catch (const GcodeError& e) {
-    error = e.what();
-    return std::nullopt;
-  }
-  const GcodeCommand& c = reader.command();
+  const auto parsed = read_command(command, error);
+  if (!parsed) return std::nullopt;
+  return from_command(*parsed, command, modes, error);
+}
+
+std::optional<MarlinArc> MarlinArc::from_command(const GcodeCommand& c, std::string_view command,
+                                                 const MotionModes& modes, std::string& error) {
   if (c.name != "G2" && c.name != "G3") {
     error = "not an arc: `" + std::string(command) + "`";
     return std::nullopt;
@@ -115,13 +126,7 @@ std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const
   };
   const ArcAxes target{axis('X', start.x, rel), axis('Y', start.y, rel), axis('Z', start.z, rel),
                        axis('E', start.e, rel_e)};
-  const bool clockwise = c.name == "G2";
-  std::optional<MarlinArc> arc;
-  if (c.has('I') || c.has('J')) {
-    arc = MarlinArc{start, target, c.get('I'), c.get('J'), clockwise};
-  } else if (c.has('R') && c.get('R') != 0) {
-    arc = from_radius(start, target, c.get('R'), clockwise);
-  }
+  const auto arc = from_words(start, target, c.name == "G2", c);
   if (!arc) {
     error = "an arc needs I and J, or R with an end other than its start: `" +
             std::string(command) + "`";
@@ -135,8 +140,7 @@ std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const
       return std::nullopt;
     }
   }
-  const double count = arc->segment_count();
-  if (!(count <= max_segments)) {
+  if (!arc->fits_firmware()) {
     error = "an arc too long for the firmware (more than 65535 segments of 1 mm): `" +
             std::string(command) + "`";
     return std::nullopt;
@@ -146,11 +150,11 @@ std::optional<MarlinArc> MarlinArc::from_command(std::string_view command, const
 
 std::optional<std::vector<std::string>> arc_as_lines(std::string_view command,
                                                      const MotionModes& modes, std::string& error) {
-  const auto arc = MarlinArc::from_command(command, modes, error);
+  const auto parsed = read_command(command, error);
+  if (!parsed) return std::nullopt;
+  const GcodeCommand& c = *parsed;
+  const auto arc = MarlinArc::from_command(c, command, modes, error);
   if (!arc) return std::nullopt;
-  GcodeReader reader;
-  reader.read_line(command);  // parsed once already: it does not throw
-  const GcodeCommand& c = reader.command();
   const bool rel = modes.relative_xyz(), rel_e = modes.relative_e();
   const ArcAxes& start = arc->start;
   // Written in steps of the format; relative moves are the differences of the rounded

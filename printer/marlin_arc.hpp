@@ -11,6 +11,7 @@
 namespace zipfab::printer {
 
 class MotionModes;
+struct GcodeCommand;
 
 struct ArcAxes {
   double x = 0, y = 0, z = 0, e = 0;
@@ -32,8 +33,22 @@ struct MarlinArc {
   static std::optional<MarlinArc> from_radius(const ArcAxes& start, const ArcAxes& target, double r,
                                               bool clockwise);
 
+  // The arc a G2 (clockwise) or G3 names by its centre words, from any reader of them (`has`,
+  // `get`): I J (a missing one is 0), else a non-zero R. nullopt without a centre. The one
+  // place the host, the estimate and the simulated firmware take an arc from its words.
+  template <class Words>
+  static std::optional<MarlinArc> from_words(const ArcAxes& start, const ArcAxes& target,
+                                             bool clockwise, const Words& words) {
+    if (words.has('I') || words.has('J'))
+      return MarlinArc{start, target, words.get('I'), words.get('J'), clockwise};
+    if (words.has('R') && words.get('R') != 0)
+      return from_radius(start, target, words.get('R'), clockwise);
+    return std::nullopt;
+  }
+
   // Marlin counts segments in 16 bits: a longer arc is refused rather than wrapped.
   static constexpr double max_segments = 65535;
+  bool fits_firmware() const { return segment_count() <= max_segments; }
 
   // The arc of a G2/G3 command from the position the commands before it lead to. nullopt (and
   // `error` says why) when it is not an arc, has no centre (I J, or R with a distinct end), has
@@ -41,6 +56,8 @@ struct MarlinArc {
   // not known.
   static std::optional<MarlinArc> from_command(std::string_view command, const MotionModes& modes,
                                                std::string& error);
+  static std::optional<MarlinArc> from_command(const GcodeCommand& command, std::string_view text,
+                                               const MotionModes& modes, std::string& error);
 
   double radius() const;
   double sweep_rad() const;  // > 0; a whole turn when the end is the start

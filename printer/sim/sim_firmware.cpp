@@ -367,16 +367,12 @@ bool SimFirmware::plan_arc(Command& c, double now_s) {
     const ArcAxes start{x_, y_, z_, e_};
     const ArcAxes target{axis('X', x_, relative_), axis('Y', y_, relative_),
                          axis('Z', z_, relative_), axis('E', e_, relative_ || relative_e_)};
-    std::optional<MarlinArc> arc;
-    if (p.has('I') || p.has('J'))
-      arc = MarlinArc{start, target, p.get('I'), p.get('J'), c.code == 2};
-    else if (p.has('R') && p.get('R') != 0)
-      arc = MarlinArc::from_radius(start, target, p.get('R'), c.code == 2);
+    const auto arc = MarlinArc::from_words(start, target, c.code == 2, p);
     if (!arc) {
       print("echo:G2/G3 needs I J or R with a distinct end");  // Marlin: "Arc radius error"
       return true;
     }
-    if (!(arc->segment_count() <= MarlinArc::max_segments)) {
+    if (!arc->fits_firmware()) {
       print("echo:Arc too long: more than 65535 segments");
       return true;
     }

@@ -197,9 +197,11 @@ TEST(MarlinArc, SegmentsAsMarlinCutsThem) {
   // A whole circle (the end is the start): at least 72.
   const MarlinArc whole{{110, 100}, {110, 100}, -10, 0, false};
   EXPECT_EQ(whole.segments().size(), 72U);
-  // Under a micrometre of travel: Marlin skips it.
-  const MarlinArc tiny{{0, 0}, {0.0001, 0.0001}, 0.001, 0, false};
-  EXPECT_TRUE(tiny.segments().empty() || tiny.radius() * tiny.sweep_rad() >= 0.001);
+  // Under a micrometre of travel (R 1 µm, 0.1 rad): Marlin skips it.
+  const MarlinArc tiny{{0, 0}, {0.000005, -0.0001}, 0.001, 0, false};
+  ASSERT_LT(tiny.radius() * tiny.sweep_rad(), 0.001);
+  EXPECT_EQ(tiny.segment_count(), 0);
+  EXPECT_TRUE(tiny.segments().empty());
 }
 
 TEST(MarlinArc, TheRFormFindsTheCentreAsMarlinDoes) {
