@@ -62,7 +62,7 @@ int run_bench(int argc, char** argv) {
     const geometry::DesignFile design = geometry::DesignFile::load(path);
     const geometry::DesignBuild build = design.build(loader);
     plates_s.push_back(seconds_since(start));
-    output::DesignOutput out(dir);
+    AtomicOutput out(dir);
     const auto written = output::PlateLoop::write(design, build, out, options);
     out.commit();
     outputs_s.push_back(seconds_since(start));

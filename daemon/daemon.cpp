@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "core/atomic_output.hpp"
 #include "core/contained.hpp"
 #include "core/excerpt.hpp"
 #include "core/input_error.hpp"
@@ -20,7 +21,6 @@
 #include "daemon/journal_salvage.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/utc_time.hpp"
-#include "printer/atomic_file_set.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::daemon {
@@ -74,7 +74,7 @@ void Daemon::set_bed_clear(const std::string& printer, bool clear) {
   if (bed_clear_[printer] == clear) return;
   bed_clear_[printer] = clear;
   // Durable like the journal: after a power cut a bed with a print on it must not read clear.
-  printer::AtomicFileSet files(config_.state_dir / "printers");
+  AtomicOutput files(config_.state_dir / "printers");
   files.open(printer + ".json") << nlohmann::json{{"bed_clear", clear}}.dump() << "\n";
   files.commit();
 }

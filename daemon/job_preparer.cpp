@@ -39,7 +39,7 @@ std::string plate_stem(int number) {
 
 // A written plate as the daemon keeps it: files relative to the job directory, and the number of
 // commands the streamer will send (the firmware's line limit is the plate's).
-PlateInfo plate_info(output::DesignOutput& out, int number, const output::WrittenPlate& written,
+PlateInfo plate_info(AtomicOutput& out, int number, const output::WrittenPlate& written,
                      const profiles::Settings& settings) {
   PlateInfo plate;
   plate.number = number;
@@ -56,7 +56,7 @@ PlateInfo plate_info(output::DesignOutput& out, int number, const output::Writte
 }
 
 PreparedJob prepare_design(const std::filesystem::path& input, const nlohmann::json& options,
-                           const PrinterConfig& printer, output::DesignOutput& out) {
+                           const PrinterConfig& printer, AtomicOutput& out) {
   geometry::DesignFile design = geometry::DesignFile::load(input.string());
   // The plates are packed for the bed they are printed on: this printer's profile.
   design.apply_set("printer=" + printer.profile);
@@ -80,7 +80,7 @@ PreparedJob prepare_design(const std::filesystem::path& input, const nlohmann::j
 // A part's mesh in any format MeshReader reads, repaired as `zipfab slice` repairs it; what the
 // repair did goes into the plate's manifest and the job's journal.
 PreparedJob prepare_mesh(const std::filesystem::path& input, const nlohmann::json& options,
-                         const PrinterConfig& printer, output::DesignOutput& out) {
+                         const PrinterConfig& printer, AtomicOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const auto part =
       geometry::MeshRepair::load(input.string(), geometry::RepairOptions::from(settings));
@@ -96,7 +96,7 @@ PreparedJob prepare_mesh(const std::filesystem::path& input, const nlohmann::jso
 
 std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
                                      const nlohmann::json& options, const PrinterConfig& printer,
-                                     output::DesignOutput& out) {
+                                     AtomicOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const printer::LineProtocol protocol(
       static_cast<std::size_t>(settings.get_int("max_line_bytes")));
@@ -141,7 +141,7 @@ profiles::Settings JobPreparer::settings_for(const nlohmann::json& options,
 PreparedJob JobPreparer::prepare(JobKind kind, const std::filesystem::path& input,
                                  const nlohmann::json& options, const PrinterConfig& printer,
                                  const std::filesystem::path& job_dir) {
-  output::DesignOutput out(job_dir / "plates");
+  AtomicOutput out(job_dir / "plates");
   PreparedJob prepared;
   switch (kind) {
     case JobKind::design:

@@ -14,7 +14,7 @@
 #include <thread>
 #include <vector>
 
-#include "printer/atomic_file_set.hpp"
+#include "core/atomic_output.hpp"
 
 namespace zipfab::daemon {
 
@@ -174,7 +174,7 @@ std::filesystem::path SimProcess::ensure_running() {
           fmt::format("simulated printer {}: {} made no pty within 10 s", printer_, program));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  printer::AtomicFileSet files(pid_path_.parent_path());
+  AtomicOutput files(pid_path_.parent_path());
   files.open(pid_path_.filename().string()) << pid << "\n";
   files.commit();
   return link_path_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <exception>
 #include <fstream>
+#include <regex>
 #include <stdexcept>
 #include <thread>
 
@@ -33,13 +34,13 @@ double rounded(double value, double scale) {
 }
 
 // Where one plate's files go. They are registered with the output by the calling thread:
-// DesignOutput is not shared between the threads that write plates.
+// AtomicOutput is not shared between the threads that write plates.
 struct PlateFiles {
   std::string stem;
   std::filesystem::path stl, gcode, manifest;
 };
 
-PlateFiles files_of(const std::string& stem, DesignOutput& out, bool gcode) {
+PlateFiles files_of(const std::string& stem, AtomicOutput& out, bool gcode) {
   PlateFiles files{stem, out.path(stem + ".stl"), {}, {}};
   if (gcode) {
     files.gcode = out.path(stem + ".gcode");
@@ -94,7 +95,7 @@ WrittenPlate write_plate(const geometry::DesignPrint& print, const PlateFiles& f
 // only its own files, and gathered in plate order; the first plate that failed (in plate order)
 // throws, and no new plate starts after a failure.
 std::vector<WrittenPlate> write_plates(const std::vector<geometry::DesignPrint>& prints,
-                                       DesignOutput& out, PlateLoopOptions options,
+                                       AtomicOutput& out, PlateLoopOptions options,
                                        std::vector<double>& seconds) {
   const std::size_t count = prints.size();
   std::vector<PlateFiles> files;
@@ -163,7 +164,7 @@ Json manifest_json(const geometry::DesignFile& design, const geometry::DesignBui
 }
 
 // The files the design manifest of an earlier run in the same directory lists, if there is one.
-std::vector<std::string> files_of_earlier_run(const DesignOutput& out) {
+std::vector<std::string> files_of_earlier_run(const AtomicOutput& out) {
   std::ifstream in(out.directory() / PlateLoop::manifest_file);
   const Json manifest = in ? Json::parse(in, nullptr, false) : Json();
   std::vector<std::string> files;
@@ -181,17 +182,21 @@ std::vector<std::string> files_of_earlier_run(const DesignOutput& out) {
 
 WrittenPlate PlateLoop::write_gcode(const geometry::LayerStack& stack,
                                     const profiles::Settings& settings, const std::string& stem,
-                                    const std::string& input_sha256, DesignOutput& out,
+                                    const std::string& input_sha256, AtomicOutput& out,
                                     const Json& manifest_extra) {
   return write_gcode_to(stack, settings, files_of(stem, out, true), input_sha256, manifest_extra);
 }
 
 WrittenDesign PlateLoop::write(const geometry::DesignFile& design,
-                               const geometry::DesignBuild& build, DesignOutput& out,
+                               const geometry::DesignBuild& build, AtomicOutput& out,
                                PlateLoopOptions options) {
   WrittenDesign written;
   written.timings = build.timings;
   out.supersedes(files_of_earlier_run(out));
+  // Plate files of an earlier run with more plates: a plate that is no longer made must not be
+  // printed.
+  static const std::regex plate_file(R"(plate-\d+\.(stl|gcode|manifest\.json))");
+  out.supersedes_matching(plate_file);
   Json manifest = manifest_json(design, build);
   std::vector<double> seconds;
   written.plates = write_plates(build.prints, out, options, seconds);

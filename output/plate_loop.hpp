@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/atomic_output.hpp"
 #include "geometry/design_build.hpp"
 #include "geometry/design_file.hpp"
-#include "output/design_output.hpp"
 
 namespace zipfab::output {
 
@@ -50,7 +50,7 @@ class PlateLoop {
   // Writes everything into `out` (the caller commits it). Throws what the slicer, the writers
   // or the files throw; nothing is visible until the commit.
   static WrittenDesign write(const geometry::DesignFile& design, const geometry::DesignBuild& build,
-                             DesignOutput& out, PlateLoopOptions options = {});
+                             AtomicOutput& out, PlateLoopOptions options = {});
 
   // One plate's G-code (<stem>.gcode) and manifest from its layers (the number and STL are the
   // caller's to fill): the loop's last step, also zipfabd's for an STL job. `input_sha256` is
@@ -58,7 +58,7 @@ class PlateLoop {
   // mesh_repair).
   static WrittenPlate write_gcode(const geometry::LayerStack& stack,
                                   const profiles::Settings& settings, const std::string& stem,
-                                  const std::string& input_sha256, DesignOutput& out,
+                                  const std::string& input_sha256, AtomicOutput& out,
                                   const nlohmann::json& manifest_extra = nlohmann::json::object());
 
   static constexpr const char* manifest_file = "design.manifest.json";

@@ -99,7 +99,7 @@ class MeshEmbedder {
 
   EmbedResult embed(const std::vector<std::string>& lines) const;
   // The same for a seekable input (a file), read three times and never held in memory; the
-  // output is written as it is made, so write it where a failure leaves nothing (AtomicFileSet).
+  // output is written as it is made, so write it where a failure leaves nothing (AtomicOutput).
   EmbedReport embed(std::istream& in, std::ostream& out) const;
 
   // Reads lines split at '\n' (a '\r' before it stays in the line; inserted lines copy the

@@ -13,6 +13,7 @@ function(zipfab_test_program name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
+zipfab_test_program(zipfab_core_tests core zipfab_core)
 zipfab_test_program(zipfab_profiles_tests profiles zipfab_profiles)
 zipfab_test_program(zipfab_geometry_tests geometry zipfab_geometry)
 zipfab_test_program(zipfab_printer_tests printer zipfab_printer)

@@ -41,9 +41,11 @@ TEST(PlateLoop, WritesEveryPrintArtifactAndTheDesignManifest) {
   const auto build = design.build(loader);
   ASSERT_EQ(build.prints.size(), 1u);
   const fs::path dir = fresh_dir("table-leg") / "out";
-  DesignOutput out(dir);
+  AtomicOutput out(dir);
   const WrittenDesign written = PlateLoop::write(design, build, out);
-  EXPECT_FALSE(fs::exists(dir));  // nothing visible before the commit
+  // Nothing under its own name before the commit.
+  for (const char* name : {"plate-1.gcode", "plate-1.manifest.json", "design.manifest.json"})
+    EXPECT_FALSE(fs::exists(dir / name)) << name;
   out.commit();
 
   for (const char* name : {"plate-1.stl", "plate-1.gcode", "plate-1.manifest.json", "assembled.stl",
@@ -106,7 +108,7 @@ TEST(PlateLoop, WithoutGcodeOnlyThePlateStlsAndArtifacts) {
       geometry::DesignFile::load(std::string(ZIPFAB_SOURCE_DIR) + "/examples/table-leg.yaml");
   const auto build = design.build(profiles::ProfileLoader());
   const fs::path dir = fresh_dir("table-leg-stl") / "out";
-  DesignOutput out(dir);
+  AtomicOutput out(dir);
   const auto written = PlateLoop::write(design, build, out, {false});
   out.commit();
   EXPECT_TRUE(fs::exists(dir / "plate-1.stl"));
@@ -129,7 +131,7 @@ TEST(PlateLoop, ARunIntoTheSameDirectoryRemovesWhatTheLastOneWroteAndThisOneDoes
       geometry::DesignArtifact::text("sheet-1.dxf", geometry::ArtifactRole::cut_sheet,
                                      "the first sheet", [] { return "0\nEOF\n"; }));
   {
-    DesignOutput out(dir);
+    AtomicOutput out(dir);
     PlateLoop::write(design, first, out);
     out.commit();
   }
@@ -137,7 +139,7 @@ TEST(PlateLoop, ARunIntoTheSameDirectoryRemovesWhatTheLastOneWroteAndThisOneDoes
   geometry::DesignBuild second;
   second.artifacts.push_back(first.artifacts[1]);
   {
-    DesignOutput out(dir);
+    AtomicOutput out(dir);
     PlateLoop::write(design, second, out);
     out.commit();
   }
@@ -168,7 +170,7 @@ TEST(PlateLoop, AFailingPlateFailsTheWriteWithItsErrorAndNothingIsCommitted) {
   }
   const fs::path dir = fresh_dir("failing") / "out";
   for (unsigned threads : {1u, 3u}) {
-    DesignOutput out(dir);
+    AtomicOutput out(dir);
     try {
       PlateLoop::write(design, build, out, {true, threads});
       FAIL() << "a plate that cannot be made was written";

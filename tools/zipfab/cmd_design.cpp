@@ -43,7 +43,7 @@ int run_design(const DesignOptions& options) {
   if (options.out_dir.empty())
     throw InputError("design: -o OUTDIR is required unless --check is given");
 
-  output::DesignOutput out(options.out_dir);
+  AtomicOutput out(options.out_dir);
   const auto written = output::PlateLoop::write(design, build, out, {!options.no_gcode});
   out.commit();
   if (!options.quiet) {

@@ -8,8 +8,8 @@
 #include <memory>
 #include <optional>
 
+#include "core/atomic_output.hpp"
 #include "core/input_error.hpp"
-#include "printer/atomic_file_set.hpp"
 #include "printer/mesh_embedder.hpp"
 #include "profiles/profile_loader.hpp"
 #include "tools/zipfab/commands.hpp"
@@ -99,7 +99,7 @@ int run_embed(const EmbedCommandOptions& options) {
     // Streamed and written as it is made, so a large file is never held in memory; a refusal
     // leaves no output (the temporary is removed), a success replaces the file at once.
     const fs::path directory = output.has_parent_path() ? output.parent_path() : fs::path(".");
-    printer::AtomicFileSet files(directory);
+    AtomicOutput files(directory);
     embed_into(files.open(output.filename().string()));
     files.commit();
   }

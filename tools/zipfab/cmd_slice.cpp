@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/atomic_output.hpp"
 #include "geometry/mesh_repair.hpp"
 #include "geometry/slicer.hpp"
-#include "printer/atomic_file_set.hpp"
 #include "printer/gcode_writer.hpp"
 #include "printer/print_hash.hpp"
 #include "printer/print_manifest.hpp"
@@ -103,7 +103,7 @@ int run_slice(const SliceOptions& options) {
 
   const std::string stem = part.stem().string();
   const std::string gcode_name = stem + ".gcode";
-  printer::AtomicFileSet files(options.out_dir);
+  AtomicOutput files(options.out_dir);
   const auto summary = writer.write(stack, files.open(gcode_name));
   auto manifest = printer::PrintManifest::make(stack, settings, summary,
                                                printer::Sha256::file_hex(part), gcode_name);
