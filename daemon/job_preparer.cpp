@@ -47,7 +47,7 @@ PlateInfo plate_info(AtomicOutput& out, int number, const output::WrittenPlate& 
   plate.manifest = "plates/" + written.manifest;
   plate.layers = written.layers;
   const printer::LineProtocol protocol(
-      static_cast<std::size_t>(settings.get_int("max_line_bytes")));
+      static_cast<std::size_t>(settings.get(profiles::key::max_line_bytes)));
   plate.commands = printer::GcodeSource::scan(out.path(written.gcode), protocol).commands;
   plate.mesh_pause_after_layer = written.mesh_pause_after_layer;
   plate.estimated_time_s = written.estimated_time_s;
@@ -84,7 +84,8 @@ PreparedJob prepare_mesh(const std::filesystem::path& input, const nlohmann::jso
   const auto settings = JobPreparer::settings_for(options, printer);
   const auto part =
       geometry::MeshRepair::load(input.string(), geometry::RepairOptions::from(settings));
-  const auto stack = geometry::Slicer::slice(part.mesh, settings, settings.get_bool("mesh_embed"));
+  const auto stack =
+      geometry::Slicer::slice(part.mesh, settings, settings.get(profiles::key::mesh_embed));
   PreparedJob prepared;
   prepared.mesh_repair = part.report.to_json();
   const auto written = output::PlateLoop::write_gcode(stack, settings, plate_stem(1),
@@ -99,7 +100,7 @@ std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
                                      AtomicOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const printer::LineProtocol protocol(
-      static_cast<std::size_t>(settings.get_int("max_line_bytes")));
+      static_cast<std::size_t>(settings.get(profiles::key::max_line_bytes)));
   // Checked before anything is copied: a line too long for the firmware names its line.
   const auto scan = printer::GcodeSource::scan(input, protocol);
   const std::string stem = plate_stem(1);

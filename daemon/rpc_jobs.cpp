@@ -32,7 +32,8 @@ const std::string& Daemon::mesh_of(JobEntry& entry) {
     entry.mesh = "";
     try {
       const auto settings = JobPreparer::plate_settings(manifest_of(entry, 1));
-      if (settings.get_bool("mesh_embed")) entry.mesh = settings.get_string("mesh_name");
+      if (settings.get(profiles::key::mesh_embed))
+        entry.mesh = settings.get(profiles::key::mesh_name);
     } catch (const std::exception& error) {
       spdlog::warn("job {}: {}", entry.job.id, error.what());
     }

@@ -22,11 +22,11 @@ constexpr double top_tolerance = 1e-6;
 
 LayerPlanParams LayerPlanParams::from(const profiles::Settings& settings, bool embed_mesh) {
   LayerPlanParams p;
-  p.first_layer_height = settings.get_real("first_layer_height");
-  p.layer_height = settings.get_real("layer_height");
+  p.first_layer_height = settings.get(profiles::key::first_layer_height);
+  p.layer_height = settings.get(profiles::key::layer_height);
   p.embed_mesh = embed_mesh;
-  p.mesh_lower_layers = static_cast<int>(settings.get_int("mesh_lower_layers"));
-  p.mesh_thickness = settings.get_real("mesh_thickness");
+  p.mesh_lower_layers = static_cast<int>(settings.get(profiles::key::mesh_lower_layers));
+  p.mesh_thickness = settings.get(profiles::key::mesh_thickness);
   return p;
 }
 

@@ -10,8 +10,8 @@
 namespace zipfab::geometry {
 
 BuildVolume BuildVolume::from(const profiles::Settings& settings) {
-  return {settings.get_real("bed_width"), settings.get_real("bed_depth"),
-          settings.get_real("bed_margin"), settings.get_real("max_height")};
+  return {settings.get(profiles::key::bed_width), settings.get(profiles::key::bed_depth),
+          settings.get(profiles::key::bed_margin), settings.get(profiles::key::max_height)};
 }
 
 namespace {

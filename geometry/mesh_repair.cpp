@@ -59,9 +59,9 @@ std::string name_of(const TriangleMesh& mesh) {
 
 RepairOptions RepairOptions::from(const profiles::Settings& settings) {
   RepairOptions options;
-  options.repair = settings.get_bool("repair_part");
-  options.weld_tolerance_mm = settings.get_real("repair_weld_tolerance");
-  options.max_hole_perimeter_mm = settings.get_real("repair_max_hole_perimeter");
+  options.repair = settings.get(profiles::key::repair_part);
+  options.weld_tolerance_mm = settings.get(profiles::key::repair_weld_tolerance);
+  options.max_hole_perimeter_mm = settings.get(profiles::key::repair_max_hole_perimeter);
   return options;
 }
 

@@ -11,7 +11,7 @@ namespace zipfab::geometry {
 
 LayerStack PlateSlicer::slice(const std::vector<TriangleMesh>& parts,
                               const profiles::Settings& settings) {
-  const bool embed = settings.get_bool("mesh_embed");
+  const bool embed = settings.get(profiles::key::mesh_embed);
   LayerStack merged;
   bool first = true;
   for (const auto& mesh : parts) {

@@ -25,7 +25,7 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
   // Placement: the translation is applied while cutting, the mesh itself is not copied.
   const BoundingBox3 box = mesh.bounding_box();
   double dx = 0, dy = 0;
-  if (settings.get_bool("center_part")) {
+  if (settings.get(profiles::key::center_part)) {
     dx = volume.bed_width / 2 - (box.min_x + box.max_x) / 2;
     dy = volume.bed_depth / 2 - (box.min_y + box.max_y) / 2;
   }
@@ -66,8 +66,8 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
   {
     auto cuts = MeshSlicer(mesh, topology).slice(heights, dx, dy);
     // Simplified once here, so that every offset and clip below, and the walls, work on it.
-    const PathSimplifier simplifier(settings.get_real("path_resolution_mm"),
-                                    settings.get_real("path_deviation_mm"));
+    const PathSimplifier simplifier(settings.get(profiles::key::path_resolution_mm),
+                                    settings.get(profiles::key::path_deviation_mm));
     for (std::size_t i = 0; i < cut_layers.size(); ++i) {
       simplifier.simplify(cuts[i]);
       islands[cut_layers[i]] = std::move(cuts[i]);
@@ -79,11 +79,11 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
   const ToolpathGenerator generator(ToolpathParams::from(settings));
   const auto& rules = settings.region_rules();
   profiles::RuleContext context;
-  context.wall_count = static_cast<int>(settings.get_int("wall_count"));
-  context.mesh_thickness = settings.get_real("mesh_thickness");
-  context.mesh_bond_factor = settings.get_real("mesh_bond_factor");
-  const int top_layers = static_cast<int>(settings.get_int("top_layers"));
-  const int bottom_layers = static_cast<int>(settings.get_int("bottom_layers"));
+  context.wall_count = static_cast<int>(settings.get(profiles::key::wall_count));
+  context.mesh_thickness = settings.get(profiles::key::mesh_thickness);
+  context.mesh_bond_factor = settings.get(profiles::key::mesh_bond_factor);
+  const int top_layers = static_cast<int>(settings.get(profiles::key::top_layers));
+  const int bottom_layers = static_cast<int>(settings.get(profiles::key::bottom_layers));
 
   Point2 nozzle{0, 0};
   stack.layers.reserve(n);

@@ -15,11 +15,11 @@ using profiles::Feature;
 
 ToolpathParams ToolpathParams::from(const profiles::Settings& settings) {
   ToolpathParams p;
-  p.line_width = settings.get_real("line_width");
-  p.infill_density_percent = settings.get_real("infill_density");
-  p.infill_angle_deg = settings.get_real("infill_angle_deg");
-  p.infill_overlap_percent = settings.get_real("infill_overlap_percent");
-  p.gap_fill = settings.get_bool("gap_fill");
+  p.line_width = settings.get(profiles::key::line_width);
+  p.infill_density_percent = settings.get(profiles::key::infill_density);
+  p.infill_angle_deg = settings.get(profiles::key::infill_angle_deg);
+  p.infill_overlap_percent = settings.get(profiles::key::infill_overlap_percent);
+  p.gap_fill = settings.get(profiles::key::gap_fill);
   return p;
 }
 

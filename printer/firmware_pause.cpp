@@ -24,28 +24,28 @@ std::vector<std::string> split_commands(const std::string& text) {
 
 FirmwarePauseOptions FirmwarePauseOptions::from_settings(const profiles::Settings& settings) {
   FirmwarePauseOptions options;
-  const auto& flavour = settings.get_string("gcode_flavour");
-  const auto& mode = settings.get_string("pause_mode");
+  const auto& flavour = settings.get(profiles::key::gcode_flavour);
+  const auto& mode = settings.get(profiles::key::pause_mode);
   auto parsed_flavour = gcode_flavour_from_string(flavour);
   auto parsed_mode = pause_mode_from_string(mode);
   if (!parsed_flavour) throw InputError("gcode_flavour: unknown flavour `" + flavour + "`");
   if (!parsed_mode) throw InputError("pause_mode: unknown pause mode `" + mode + "`");
   options.flavour = *parsed_flavour;
   options.mode = *parsed_mode;
-  options.retract_length = settings.get_real("pause_retract_length");
-  options.retract_speed_mm_s = settings.get_real("retract_speed_mm_s");
-  options.lift = settings.get_real("pause_lift");
-  options.max_height = settings.get_real("max_height");
-  options.park_x = settings.get_real("park_x");
-  options.park_y = settings.get_real("park_y");
-  options.standby_temperature_c = settings.get_real("standby_temperature_c");
-  options.hotend_temperature_c = settings.get_real("hotend_temperature_c");
-  options.travel_speed_mm_s = settings.get_real("travel_speed_mm_s");
-  options.z_speed_mm_s = settings.get_real("max_z_speed_mm_s");
-  options.disarm_timers = split_commands(
-      settings.expand_template(settings.get_string("pause_disarm_gcode"), "pause_disarm_gcode"));
-  options.restore_timers = split_commands(
-      settings.expand_template(settings.get_string("pause_restore_gcode"), "pause_restore_gcode"));
+  options.retract_length = settings.get(profiles::key::pause_retract_length);
+  options.retract_speed_mm_s = settings.get(profiles::key::retract_speed_mm_s);
+  options.lift = settings.get(profiles::key::pause_lift);
+  options.max_height = settings.get(profiles::key::max_height);
+  options.park_x = settings.get(profiles::key::park_x);
+  options.park_y = settings.get(profiles::key::park_y);
+  options.standby_temperature_c = settings.get(profiles::key::standby_temperature_c);
+  options.hotend_temperature_c = settings.get(profiles::key::hotend_temperature_c);
+  options.travel_speed_mm_s = settings.get(profiles::key::travel_speed_mm_s);
+  options.z_speed_mm_s = settings.get(profiles::key::max_z_speed_mm_s);
+  options.disarm_timers = split_commands(settings.expand_template(
+      settings.get(profiles::key::pause_disarm_gcode), "pause_disarm_gcode"));
+  options.restore_timers = split_commands(settings.expand_template(
+      settings.get(profiles::key::pause_restore_gcode), "pause_restore_gcode"));
   return options;
 }
 

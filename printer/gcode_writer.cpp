@@ -17,6 +17,8 @@
 
 namespace zipfab::printer {
 
+namespace key = profiles::key;
+
 namespace {
 
 using profiles::Feature;
@@ -50,13 +52,13 @@ void append_block(std::string& out, std::string_view text) {
 }  // namespace
 
 GcodeWriter::GcodeWriter(const profiles::Settings& settings) {
-  const auto& flavour = settings.get_string("gcode_flavour");
+  const auto& flavour = settings.get(key::gcode_flavour);
   auto parsed = gcode_flavour_from_string(flavour);
   if (!parsed) throw InputError("gcode_flavour: unknown flavour `" + flavour + "`");
   flavour_ = *parsed;
-  relative_e_ = settings.get_bool("relative_e");
-  start_gcode_ = settings.expand_template(settings.get_string("start_gcode"), "start_gcode");
-  end_gcode_ = settings.expand_template(settings.get_string("end_gcode"), "end_gcode");
+  relative_e_ = settings.get(key::relative_e);
+  start_gcode_ = settings.expand_template(settings.get(key::start_gcode), "start_gcode");
+  end_gcode_ = settings.expand_template(settings.get(key::end_gcode), "end_gcode");
   const GcodeDialect dialect(flavour_);
   for (const auto& word : command_words(start_gcode_)) {
     start_waits_hotend_ = start_waits_hotend_ || dialect.waits_for_hotend(word);
@@ -64,49 +66,48 @@ GcodeWriter::GcodeWriter(const profiles::Settings& settings) {
     start_sets_hotend_ = start_sets_hotend_ || dialect.sets_hotend(word);
     start_sets_bed_ = start_sets_bed_ || dialect.sets_bed(word);
   }
-  printer_name_ = settings.get_string("printer_name");
-  material_name_ = settings.get_string("material_name");
-  mesh_name_ = settings.get_string("mesh_name");
-  layer_height_ = settings.get_real("layer_height");
-  first_layer_height_ = settings.get_real("first_layer_height");
-  line_width_ = settings.get_real("line_width");
-  nozzle_diameter_ = settings.get_real("nozzle_diameter");
-  filament_diameter_ = settings.get_real("filament_diameter");
+  printer_name_ = settings.get(key::printer_name);
+  material_name_ = settings.get(key::material_name);
+  mesh_name_ = settings.get(key::mesh_name);
+  layer_height_ = settings.get(key::layer_height);
+  first_layer_height_ = settings.get(key::first_layer_height);
+  line_width_ = settings.get(key::line_width);
+  nozzle_diameter_ = settings.get(key::nozzle_diameter);
+  filament_diameter_ = settings.get(key::filament_diameter);
   filament_area_mm2_ = std::numbers::pi * filament_diameter_ * filament_diameter_ / 4.0;
-  filament_density_g_cm3_ = settings.get_real("filament_density_g_cm3");
-  extrusion_multiplier_ = settings.get_real("extrusion_multiplier");
-  first_hotend_c_ = settings.get_real("first_layer_hotend_temperature_c");
-  hotend_c_ = settings.get_real("hotend_temperature_c");
-  first_bed_c_ = settings.get_real("first_layer_bed_temperature_c");
-  bed_c_ = settings.get_real("bed_temperature_c");
-  fan_percent_ = settings.get_real("fan_speed_percent");
-  fan_start_layer_ = static_cast<int>(settings.get_int("fan_start_layer"));
-  retract_length_ = settings.get_real("retract_length");
-  retract_speed_mm_s_ = settings.get_real("retract_speed_mm_s");
-  retract_min_travel_ = settings.get_real("retract_min_travel");
-  travel_lift_ = settings.get_real("travel_lift");
+  filament_density_g_cm3_ = settings.get(key::filament_density_g_cm3);
+  extrusion_multiplier_ = settings.get(key::extrusion_multiplier);
+  first_hotend_c_ = settings.get(key::first_layer_hotend_temperature_c);
+  hotend_c_ = settings.get(key::hotend_temperature_c);
+  first_bed_c_ = settings.get(key::first_layer_bed_temperature_c);
+  bed_c_ = settings.get(key::bed_temperature_c);
+  fan_percent_ = settings.get(key::fan_speed_percent);
+  fan_start_layer_ = static_cast<int>(settings.get(key::fan_start_layer));
+  retract_length_ = settings.get(key::retract_length);
+  retract_speed_mm_s_ = settings.get(key::retract_speed_mm_s);
+  retract_min_travel_ = settings.get(key::retract_min_travel);
+  travel_lift_ = settings.get(key::travel_lift);
   feature_speed_mm_s_[static_cast<int>(Feature::outer_wall)] =
-      settings.get_real("outer_wall_speed_mm_s");
+      settings.get(key::outer_wall_speed_mm_s);
   feature_speed_mm_s_[static_cast<int>(Feature::inner_wall)] =
-      settings.get_real("inner_wall_speed_mm_s");
-  feature_speed_mm_s_[static_cast<int>(Feature::skin)] = settings.get_real("skin_speed_mm_s");
-  feature_speed_mm_s_[static_cast<int>(Feature::infill)] = settings.get_real("infill_speed_mm_s");
-  first_layer_speed_mm_s_ = settings.get_real("first_layer_speed_mm_s");
-  min_layer_time_s_ = settings.get_real("min_layer_time_s");
-  min_print_speed_mm_s_ = settings.get_real("min_print_speed_mm_s");
+      settings.get(key::inner_wall_speed_mm_s);
+  feature_speed_mm_s_[static_cast<int>(Feature::skin)] = settings.get(key::skin_speed_mm_s);
+  feature_speed_mm_s_[static_cast<int>(Feature::infill)] = settings.get(key::infill_speed_mm_s);
+  first_layer_speed_mm_s_ = settings.get(key::first_layer_speed_mm_s);
+  min_layer_time_s_ = settings.get(key::min_layer_time_s);
+  min_print_speed_mm_s_ = settings.get(key::min_print_speed_mm_s);
   // The line rate the writer keeps each layer under: a share of what the printer's link
   // carries one line at a time, for lines of a typical 30 bytes.
-  link_lines_s_ =
-      settings.get_real("link_line_rate_percent") / 100 *
-      LinkBudget::ping_pong_lines_s(static_cast<double>(settings.get_int("serial_baud")), 30,
-                                    settings.get_real("link_reply_latency_ms"));
-  arc_fitting_ = settings.get_bool("arc_fitting");
+  link_lines_s_ = settings.get(key::link_line_rate_percent) / 100 *
+                  LinkBudget::ping_pong_lines_s(static_cast<double>(settings.get(key::serial_baud)),
+                                                30, settings.get(key::link_reply_latency_ms));
+  arc_fitting_ = settings.get(key::arc_fitting);
   geometry::ArcFitOptions arcs;
-  arcs.deviation_mm = settings.get_real("path_deviation_mm");
+  arcs.deviation_mm = settings.get(key::path_deviation_mm);
   arc_fitter_ = geometry::ArcFitter(arcs);
-  travel_speed_mm_s_ = settings.get_real("travel_speed_mm_s");
-  z_speed_mm_s_ = settings.get_real("max_z_speed_mm_s");
-  acceleration_mm_s2_ = settings.get_real("max_acceleration_mm_s2");
+  travel_speed_mm_s_ = settings.get(key::travel_speed_mm_s);
+  z_speed_mm_s_ = settings.get(key::max_z_speed_mm_s);
+  acceleration_mm_s2_ = settings.get(key::max_acceleration_mm_s2);
   pause_ = FirmwarePauseOptions::from_settings(settings);
 }
 

@@ -11,10 +11,10 @@ namespace zipfab::printer {
 HostPause::HostPause(const profiles::Settings& settings)
     : options_(FirmwarePauseOptions::from_settings(settings)) {
   options_.mode = PauseMode::host;
-  cancel_ =
-      split_commands(settings.expand_template(settings.get_string("cancel_gcode"), "cancel_gcode"));
+  cancel_ = split_commands(
+      settings.expand_template(settings.get(profiles::key::cancel_gcode), "cancel_gcode"));
   // {park_z} is known only at the pause; every other placeholder is checked now.
-  const std::string& rehome = settings.get_string("pause_rehome_gcode");
+  const std::string& rehome = settings.get(profiles::key::pause_rehome_gcode);
   static constexpr std::string_view kParkZ = "{park_z}";
   std::size_t start = 0;
   while (true) {

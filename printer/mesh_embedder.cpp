@@ -21,11 +21,11 @@ namespace zipfab::printer {
 
 EmbedOptions EmbedOptions::from_settings(const profiles::Settings& settings) {
   EmbedOptions options;
-  options.mesh_name = settings.get_string("mesh_name");
-  options.mesh_thickness = settings.get_real("mesh_thickness");
-  options.mesh_bond_factor = settings.get_real("mesh_bond_factor");
+  options.mesh_name = settings.get(profiles::key::mesh_name);
+  options.mesh_thickness = settings.get(profiles::key::mesh_thickness);
+  options.mesh_bond_factor = settings.get(profiles::key::mesh_bond_factor);
   options.pause = FirmwarePauseOptions::from_settings(settings);
-  options.max_height = settings.get_real("max_height");
+  options.max_height = settings.get(profiles::key::max_height);
   return options;
 }
 

@@ -49,7 +49,7 @@ nlohmann::json PrintManifest::make(const geometry::LayerStack& stack,
   out["layers"] = std::move(layers);
   out["link_budget"] = link_budget(settings, summary).to_json();
   nlohmann::json pauses = nlohmann::json::array();
-  const std::string& mode = settings.get_string("pause_mode");
+  const std::string& mode = settings.get(profiles::key::pause_mode);
   for (std::size_t i = 0; i < summary.pauses.size(); ++i) {
     const auto& pause = summary.pauses[i];
     pauses.push_back({{"after_layer", pause.after_layer},
@@ -73,8 +73,9 @@ nlohmann::json PrintManifest::make(const geometry::LayerStack& stack,
 
 LinkBudget PrintManifest::link_budget(const profiles::Settings& settings,
                                       const GcodeSummary& summary) {
-  return LinkBudget(summary.layer_loads, static_cast<double>(settings.get_int("serial_baud")),
-                    settings.get_real("link_reply_latency_ms"));
+  return LinkBudget(summary.layer_loads,
+                    static_cast<double>(settings.get(profiles::key::serial_baud)),
+                    settings.get(profiles::key::link_reply_latency_ms));
 }
 
 nlohmann::json PrintManifest::settings_json(const profiles::Settings& settings) {

@@ -37,15 +37,17 @@ std::string FirmwareInfo::name() const {
 
 StreamerOptions StreamerOptions::from_settings(const profiles::Settings& settings) {
   StreamerOptions options;
-  options.rx_buffer_bytes = static_cast<std::size_t>(settings.get_int("rx_buffer_bytes"));
-  options.command_buffer_lines = static_cast<int>(settings.get_int("command_buffer_lines"));
-  options.max_line_bytes = static_cast<std::size_t>(settings.get_int("max_line_bytes"));
-  options.baud = static_cast<long>(settings.get_int("serial_baud"));
-  options.keepalive_command = settings.get_string("pause_keepalive_gcode");
-  options.printing_poll_s = settings.get_real("temperature_poll_s");
-  options.credit_clean_lines = static_cast<std::uint64_t>(settings.get_int("credit_clean_lines"));
+  options.rx_buffer_bytes = static_cast<std::size_t>(settings.get(profiles::key::rx_buffer_bytes));
+  options.command_buffer_lines =
+      static_cast<int>(settings.get(profiles::key::command_buffer_lines));
+  options.max_line_bytes = static_cast<std::size_t>(settings.get(profiles::key::max_line_bytes));
+  options.baud = static_cast<long>(settings.get(profiles::key::serial_baud));
+  options.keepalive_command = settings.get(profiles::key::pause_keepalive_gcode);
+  options.printing_poll_s = settings.get(profiles::key::temperature_poll_s);
+  options.credit_clean_lines =
+      static_cast<std::uint64_t>(settings.get(profiles::key::credit_clean_lines));
   options.stray_command =
-      settings.get_string("stray_command") == "warn" ? StrayPolicy::warn : StrayPolicy::pause;
+      settings.get(profiles::key::stray_command) == "warn" ? StrayPolicy::warn : StrayPolicy::pause;
   options.history_lines =
       std::max<std::size_t>(512, 4 * static_cast<std::size_t>(options.command_buffer_lines));
   return options;
@@ -60,8 +62,8 @@ Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptio
       protocol_(options.max_line_bytes),
       host_pause_(settings),
       window_(options.window, options.credit_clean_lines),
-      idle_timeout_s_(settings.get_real("idle_timeout_s")),
-      idle_timeout_stops_motors_(settings.get_bool("idle_timeout_stops_motors")) {
+      idle_timeout_s_(settings.get(profiles::key::idle_timeout_s)),
+      idle_timeout_stops_motors_(settings.get(profiles::key::idle_timeout_stops_motors)) {
   options_.history_lines = std::max<std::size_t>(
       options_.history_lines, 4 * static_cast<std::size_t>(options_.command_buffer_lines) + 16);
 }
@@ -145,7 +147,8 @@ void Streamer::restore_pause(const ResumePoint& point) {
 
   pause_event_ = pause;
   if (pause_event_.message.empty()) {
-    pause_event_.message = HostPause::message_for(pause.reason, settings_.get_string("mesh_name"));
+    pause_event_.message =
+        HostPause::message_for(pause.reason, settings_.get(profiles::key::mesh_name));
   }
   pause_reason_ = pause.reason;
   plan_ =

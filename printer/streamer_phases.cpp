@@ -100,7 +100,7 @@ void Streamer::advance_phase() {
         std::lock_guard lock(mutex_);
         reheat_c = temps_.hotend().target_c;
       }
-      std::string mesh_name = settings_.get_string("mesh_name");
+      std::string mesh_name = settings_.get(profiles::key::mesh_name);
       pause_event_.recorded = state;
       pause_event_.reheat_c = reheat_c;
       pause_event_.relative_xyz = modes_.relative_xyz();

@@ -86,6 +86,9 @@ SettingValue parse_node(const SettingDef& def, const YAML::Node& node, const std
 
 Settings Settings::defaults() {
   static const Settings cached = [] {
+    // A key read as the wrong type would throw deep inside a slice: refuse at once instead.
+    if (const auto mismatches = setting_key_mismatches(); !mismatches.empty())
+      throw std::logic_error("profiles/setting_keys.hpp: " + mismatches.front());
     Settings settings;
     for (const auto& def : settings_table()) {
       YAML::Node node = YAML::Load(std::string(def.default_value));

@@ -11,6 +11,7 @@
 #include "core/input_error.hpp"
 #include "profiles/region_rules.hpp"
 #include "profiles/setting_def.hpp"
+#include "profiles/setting_keys.hpp"
 
 namespace zipfab::profiles {
 
@@ -33,10 +34,12 @@ class Settings {
   // Every setting at its built-in default.
   static Settings defaults();
 
-  std::int64_t get_int(std::string_view key) const;
-  double get_real(std::string_view key) const;  // also reads integer settings
-  bool get_bool(std::string_view key) const;
-  const std::string& get_string(std::string_view key) const;  // string, choice and text
+  // A setting's value by its typed key (profiles/setting_keys.hpp): `get(key::wall_count)`.
+  std::int64_t get(SettingKey<std::int64_t> key) const { return get_int(key.name); }
+  double get(SettingKey<double> key) const { return get_real(key.name); }
+  bool get(SettingKey<bool> key) const { return get_bool(key.name); }
+  const std::string& get(SettingKey<std::string> key) const { return get_string(key.name); }
+  const RegionRules& get(SettingKey<RegionRules>) const { return region_rules(); }
   const RegionRules& region_rules() const;
 
   // Sets a value parsed from text (YAML scalar syntax) and range-checks it.
@@ -57,6 +60,13 @@ class Settings {
   std::string expand_template(std::string_view text, const std::string& where) const;
 
  private:
+  // By name, for the typed get() above and the table's own code: nothing else reads a setting
+  // by a string.
+  std::int64_t get_int(std::string_view key) const;
+  double get_real(std::string_view key) const;  // also reads integer settings
+  bool get_bool(std::string_view key) const;
+  const std::string& get_string(std::string_view key) const;  // string, choice and text
+
   std::map<std::string, SettingEntry, std::less<>> entries_;
 };
 

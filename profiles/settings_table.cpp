@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <unordered_map>
 
+#include "profiles/setting_keys.hpp"
+
 namespace zipfab::profiles {
 
 namespace {
@@ -161,6 +163,36 @@ const SettingDef* find_setting(std::string_view name) {
   }();
   auto it = index.find(name);
   return it == index.end() ? nullptr : it->second;
+}
+
+namespace {
+
+bool key_kind_fits(std::string_view kind, SettingType type) {
+  if (kind == "integer") return type == T::integer;
+  if (kind == "real") return type == T::real;
+  if (kind == "boolean") return type == T::boolean;
+  if (kind == "text") return type == T::string || type == T::choice || type == T::text;
+  return kind == "rules" && type == T::rules;
+}
+
+}  // namespace
+
+std::vector<std::string> setting_key_mismatches() {
+  std::vector<std::string> out;
+  std::size_t keys = 0;
+#define ZIPFAB_CHECK_KEY(kind, name)                                                       \
+  ++keys;                                                                                  \
+  if (const SettingDef* def = find_setting(#name); def == nullptr)                         \
+    out.push_back("key::" #name " has no setting in the table");                           \
+  else if (!key_kind_fits(#kind, def->type))                                               \
+    out.push_back(fmt::format("key::" #name " is read as " #kind " but the setting is {}", \
+                              to_string(def->type)));
+  ZIPFAB_SETTING_KEYS(ZIPFAB_CHECK_KEY)
+#undef ZIPFAB_CHECK_KEY
+  if (keys != build_table().size())
+    out.push_back(fmt::format("the table has {} settings and setting_keys.hpp {} keys",
+                              build_table().size(), keys));
+  return out;
 }
 
 namespace {

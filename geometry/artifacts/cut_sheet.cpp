@@ -18,9 +18,9 @@ Polyline2 moved(const Polyline2& line, const Rigid2& transform) {
 }  // namespace
 
 SheetStock SheetStock::from(const profiles::Settings& settings) {
-  return {settings.get_real("sheet_width"), settings.get_real("sheet_depth"),
-          settings.get_real("sheet_margin"), settings.get_real("sheet_gap"),
-          settings.get_real("cut_kerf")};
+  return {settings.get(profiles::key::sheet_width), settings.get(profiles::key::sheet_depth),
+          settings.get(profiles::key::sheet_margin), settings.get(profiles::key::sheet_gap),
+          settings.get(profiles::key::cut_kerf)};
 }
 
 std::vector<CutSheet> CutSheet::lay_out(const std::vector<CutPiece>& pieces, SheetStock stock) {

@@ -55,7 +55,8 @@ bool covered(const LayerToolpaths& layer, const Point2& p, double slack_mm = 1e-
 }
 
 void expect_inside_bed(const LayerStack& stack, const profiles::Settings& settings) {
-  const double w = settings.get_real("bed_width"), d = settings.get_real("bed_depth");
+  const double w = settings.get(profiles::key::bed_width),
+               d = settings.get(profiles::key::bed_depth);
   for (const auto& layer : stack.layers)
     for (const auto& path : layer.paths)
       for (const auto& p : path.points) {
@@ -200,7 +201,8 @@ TEST(Slicer, CurvedThinToothIsFilledNotHollow) {
   for (const double resolution_mm : {0.0, 0.5}) {
     auto settings = profiles::Settings::defaults();
     settings.set_from_text("path_resolution_mm", std::to_string(resolution_mm), "test");
-    const double slack_mm = resolution_mm > 0 ? settings.get_real("path_deviation_mm") : 1e-3;
+    const double slack_mm =
+        resolution_mm > 0 ? settings.get(profiles::key::path_deviation_mm) : 1e-3;
     const auto stack = Slicer::slice(mesh, settings, false);
     const auto box = mesh.bounding_box();
     const double ox = stack.part_box.min_x - box.min_x, oy = stack.part_box.min_y - box.min_y;

@@ -624,9 +624,9 @@ TEST(EmbedEmbedder, OptionsFromTheShippedMeshProfile) {
   profiles::ProfileLoader::apply_file(settings, loader.resolve("mesh", "polyester-tulle-0.15"),
                                       profiles::SettingGroup::mesh);
   const auto options = EmbedOptions::from_settings(settings);
-  EXPECT_DOUBLE_EQ(options.mesh_thickness, settings.get_real("mesh_thickness"));
+  EXPECT_DOUBLE_EQ(options.mesh_thickness, settings.get(profiles::key::mesh_thickness));
   EXPECT_DOUBLE_EQ(options.mesh_thickness, 0.15);
-  EXPECT_DOUBLE_EQ(options.mesh_bond_factor, settings.get_real("mesh_bond_factor"));
+  EXPECT_DOUBLE_EQ(options.mesh_bond_factor, settings.get(profiles::key::mesh_bond_factor));
   EXPECT_EQ(options.pause.mode, PauseMode::host);
   const auto result = MeshEmbedder([&] {
                         auto o = options;

@@ -38,12 +38,21 @@ ProfileLoader source_loader() {
 TEST(SettingsTable, EveryDefaultParsesAndIsInRange) {
   auto settings = Settings::defaults();
   EXPECT_EQ(settings.entries().size(), settings_table().size());
-  EXPECT_DOUBLE_EQ(settings.get_real("layer_height"), 0.3);
-  EXPECT_EQ(settings.get_int("wall_count"), 2);
-  EXPECT_EQ(settings.get_string("pause_mode"), "host");
-  EXPECT_FALSE(settings.get_bool("mesh_embed"));
-  EXPECT_EQ(settings.get_string("start_gcode"), "G28\nG92 E0");
+  EXPECT_DOUBLE_EQ(settings.get(key::layer_height), 0.3);
+  EXPECT_EQ(settings.get(key::wall_count), 2);
+  EXPECT_EQ(settings.get(key::pause_mode), "host");
+  EXPECT_FALSE(settings.get(key::mesh_embed));
+  EXPECT_EQ(settings.get(key::start_gcode), "G28\nG92 E0");
   EXPECT_EQ(settings.entry("layer_height").origin, "default");
+}
+
+// Code reads settings by typed key (profiles/setting_keys.hpp); the list must be the table's.
+TEST(SettingsTable, EveryTypedKeyIsASettingOfThatType) {
+  EXPECT_EQ(setting_key_mismatches(), std::vector<std::string>{});
+  const auto settings = Settings::defaults();
+  EXPECT_EQ(settings.get(key::serial_baud), 115200);      // integer
+  EXPECT_EQ(settings.get(key::gcode_flavour), "marlin");  // choice, read as text
+  EXPECT_FALSE(settings.get(key::region_rules).rules().empty());
 }
 
 TEST(SettingsTable, NamesAreUniqueAndDocumented) {
@@ -148,19 +157,19 @@ TEST(ProfileLoader, LayersInOrder) {
   auto loader = source_loader();
   auto settings = loader.load(
       {"prusa-mk4", "petg", "fiberglass-screen-0.3", {"layer_height=0.2", "wall_count=3"}});
-  EXPECT_DOUBLE_EQ(settings.get_real("bed_width"), 250);             // printer
-  EXPECT_DOUBLE_EQ(settings.get_real("hotend_temperature_c"), 240);  // material
-  EXPECT_DOUBLE_EQ(settings.get_real("mesh_thickness"), 0.3);        // mesh
-  EXPECT_TRUE(settings.get_bool("mesh_embed"));
-  EXPECT_DOUBLE_EQ(settings.get_real("layer_height"), 0.2);  // override
-  EXPECT_EQ(settings.get_int("wall_count"), 3);
+  EXPECT_DOUBLE_EQ(settings.get(key::bed_width), 250);             // printer
+  EXPECT_DOUBLE_EQ(settings.get(key::hotend_temperature_c), 240);  // material
+  EXPECT_DOUBLE_EQ(settings.get(key::mesh_thickness), 0.3);        // mesh
+  EXPECT_TRUE(settings.get(key::mesh_embed));
+  EXPECT_DOUBLE_EQ(settings.get(key::layer_height), 0.2);  // override
+  EXPECT_EQ(settings.get(key::wall_count), 3);
   EXPECT_EQ(settings.entry("layer_height").origin, "--set layer_height");
   EXPECT_NE(settings.entry("bed_width").origin.find("prusa-mk4.yaml:3"), std::string::npos);
 }
 
 TEST(ProfileLoader, NoMeshMeansPlain) {
   auto settings = source_loader().load({"generic-marlin", "pla", "", {}});
-  EXPECT_FALSE(settings.get_bool("mesh_embed"));
+  EXPECT_FALSE(settings.get(key::mesh_embed));
 }
 
 TEST(ProfileLoader, EveryShippedProfileLoads) {
@@ -177,17 +186,17 @@ TEST(ProfileLoader, EveryShippedProfileLoads) {
       for (const auto& mesh : loader.available("mesh")) {
         auto settings = loader.load({printer, material, mesh, {}});
         // Templates expand with no unknown placeholder.
-        EXPECT_NO_THROW(settings.expand_template(settings.get_string("start_gcode"), "start_gcode"))
+        EXPECT_NO_THROW(settings.expand_template(settings.get(key::start_gcode), "start_gcode"))
             << printer;
-        EXPECT_NO_THROW(settings.expand_template(settings.get_string("end_gcode"), "end_gcode"))
+        EXPECT_NO_THROW(settings.expand_template(settings.get(key::end_gcode), "end_gcode"))
             << printer;
-        EXPECT_NO_THROW(
-            settings.expand_template(settings.get_string("cancel_gcode"), "cancel_gcode"))
+        EXPECT_NO_THROW(settings.expand_template(settings.get(key::cancel_gcode), "cancel_gcode"))
             << printer;
-        for (const char* key : {"pause_disarm_gcode", "pause_restore_gcode"})
-          EXPECT_NO_THROW(settings.expand_template(settings.get_string(key), key)) << printer;
+        for (const auto key : {key::pause_disarm_gcode, key::pause_restore_gcode})
+          EXPECT_NO_THROW(settings.expand_template(settings.get(key), std::string(key.name)))
+              << printer;
         // {park_z} is the one placeholder known only at the pause.
-        std::string rehome = settings.get_string("pause_rehome_gcode");
+        std::string rehome = settings.get(key::pause_rehome_gcode);
         for (auto at = rehome.find("{park_z}"); at != std::string::npos;
              at = rehome.find("{park_z}"))
           rehome.replace(at, 8, "20.9");
@@ -195,11 +204,11 @@ TEST(ProfileLoader, EveryShippedProfileLoads) {
       }
   // The Klipper profile disarms and restores its idle timeout with the declared value.
   auto klipper = loader.load({"generic-klipper", "pla", "fiberglass-screen-0.3", {}});
-  EXPECT_EQ(klipper.expand_template(klipper.get_string("pause_restore_gcode"), "restore"),
+  EXPECT_EQ(klipper.expand_template(klipper.get(key::pause_restore_gcode), "restore"),
             "SET_IDLE_TIMEOUT TIMEOUT=600\n");
-  EXPECT_TRUE(klipper.get_bool("idle_timeout_stops_motors"));
+  EXPECT_TRUE(klipper.get(key::idle_timeout_stops_motors));
   EXPECT_DOUBLE_EQ(loader.load({"ultimaker-s5", "tough-pla", "fiberglass-screen-0.3", {}})
-                       .get_real("filament_diameter"),
+                       .get(key::filament_diameter),
                    2.85);
 }
 
@@ -210,25 +219,25 @@ TEST(ProfileLoader, InheritsAppliesTheParentFirst) {
                                 "bed_width: 250\ninherits: base-printer\nprinter_name: Child\n");
   auto settings = Settings::defaults();
   ProfileLoader::apply_file(settings, child, SettingGroup::printer);
-  EXPECT_EQ(settings.get_string("printer_name"), "Child");  // the child's, though listed after
-  EXPECT_DOUBLE_EQ(settings.get_real("bed_width"), 250);
-  EXPECT_DOUBLE_EQ(settings.get_real("bed_depth"), 190);  // the parent's
+  EXPECT_EQ(settings.get(key::printer_name), "Child");  // the child's, though listed after
+  EXPECT_DOUBLE_EQ(settings.get(key::bed_width), 250);
+  EXPECT_DOUBLE_EQ(settings.get(key::bed_depth), 190);  // the parent's
   const auto grandchild =
       write_temp("grandchild-printer.yaml", "inherits: ./child-printer.yaml\nbed_depth: 100\n");
   settings = Settings::defaults();
   ProfileLoader::apply_file(settings, grandchild, SettingGroup::printer);
-  EXPECT_EQ(settings.get_string("printer_name"), "Child");
-  EXPECT_DOUBLE_EQ(settings.get_real("bed_depth"), 100);
+  EXPECT_EQ(settings.get(key::printer_name), "Child");
+  EXPECT_DOUBLE_EQ(settings.get(key::bed_depth), 100);
   const auto mine = write_temp("my-mk4.yaml", "inherits: prusa-mk4\nbed_width: 251\n");
   settings = source_loader().load({mine.string(), "pla", "", {}});
-  EXPECT_EQ(settings.get_string("printer_name"), "Prusa MK4");
-  EXPECT_DOUBLE_EQ(settings.get_real("bed_width"), 251);
+  EXPECT_EQ(settings.get(key::printer_name), "Prusa MK4");
+  EXPECT_DOUBLE_EQ(settings.get(key::bed_width), 251);
   // The shipped Ender-3 inherits the generic Marlin printer and overrides what differs.
   const auto ender = source_loader().load({"creality-ender3", "pla", "", {}});
-  EXPECT_EQ(ender.get_string("gcode_flavour"), "marlin");
-  EXPECT_DOUBLE_EQ(ender.get_real("bed_width"), 220);
-  EXPECT_DOUBLE_EQ(ender.get_real("idle_timeout_s"), 0);
-  EXPECT_EQ(ender.get_string("pause_disarm_gcode"), "");
+  EXPECT_EQ(ender.get(key::gcode_flavour), "marlin");
+  EXPECT_DOUBLE_EQ(ender.get(key::bed_width), 220);
+  EXPECT_DOUBLE_EQ(ender.get(key::idle_timeout_s), 0);
+  EXPECT_EQ(ender.get(key::pause_disarm_gcode), "");
 }
 
 TEST(ProfileLoader, BadInheritanceIsALocatedError) {

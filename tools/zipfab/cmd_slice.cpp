@@ -39,16 +39,18 @@ std::string summary_text(const std::filesystem::path& gcode_path,
                          const profiles::Settings& settings, const geometry::LayerStack& stack,
                          const printer::GcodeSummary& summary) {
   std::string out =
-      fmt::format("{} → {}\n", settings.get_string("printer_name"), gcode_path.string());
-  out += fmt::format(
-      "  material {}, mesh {}\n", settings.get_string("material_name"),
-      settings.get_bool("mesh_embed") ? settings.get_string("mesh_name") : std::string("none"));
+      fmt::format("{} → {}\n", settings.get(profiles::key::printer_name), gcode_path.string());
+  out +=
+      fmt::format("  material {}, mesh {}\n", settings.get(profiles::key::material_name),
+                  settings.get(profiles::key::mesh_embed) ? settings.get(profiles::key::mesh_name)
+                                                          : std::string("none"));
   const auto& box = stack.part_box;
   out += fmt::format("  part {:.1f} × {:.1f} × {:.2f} mm at X {:.1f}…{:.1f} Y {:.1f}…{:.1f}\n",
                      box.max_x - box.min_x, box.max_y - box.min_y, box.max_z - box.min_z, box.min_x,
                      box.max_x, box.min_y, box.max_y);
   out += fmt::format("  {} layers (first {} mm, then {} mm)\n", stack.layers.size(),
-                     settings.get_real("first_layer_height"), settings.get_real("layer_height"));
+                     settings.get(profiles::key::first_layer_height),
+                     settings.get(profiles::key::layer_height));
   for (std::size_t begin = 0; begin < stack.layers.size();) {
     std::size_t end = begin;
     while (end + 1 < stack.layers.size() &&
@@ -77,7 +79,7 @@ std::string summary_text(const std::filesystem::path& gcode_path,
     const double resume_z = first_upper == stack.layers.end() ? pause.z : first_upper->z;
     out += fmt::format(
         "  pause after layer {} at Z {:.3f} ({}): lay the mesh; printing resumes at Z {:.3f}\n",
-        pause.after_layer, pause.z, settings.get_string("pause_mode"), resume_z);
+        pause.after_layer, pause.z, settings.get(profiles::key::pause_mode), resume_z);
     out += fmt::format(
         "  bonding flow {:.0f} % (inner walls, skin, infill of the first upper layer; outer wall "
         "100 %)\n",
@@ -98,7 +100,7 @@ int run_slice(const SliceOptions& options) {
   const auto part_mesh =
       geometry::MeshRepair::load(options.part, geometry::RepairOptions::from(settings));
   const auto stack =
-      geometry::Slicer::slice(part_mesh.mesh, settings, settings.get_bool("mesh_embed"));
+      geometry::Slicer::slice(part_mesh.mesh, settings, settings.get(profiles::key::mesh_embed));
   const printer::GcodeWriter writer(settings);
 
   const std::string stem = part.stem().string();
