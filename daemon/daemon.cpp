@@ -83,7 +83,7 @@ void Daemon::recover_jobs() {
   const auto jobs_dir = config_.state_dir / "jobs";
   std::filesystem::create_directories(jobs_dir);
   for (const auto& [id, dir] : JobJournal::list(jobs_dir)) {
-    next_id_ = std::max(next_id_, id + 1);
+    jobs_.note_id(id);
     JobEntry entry;
     std::optional<JournalDamage> damage;
     std::optional<JournalDamage> progress_damage;
@@ -103,8 +103,7 @@ void Daemon::recover_jobs() {
                     error.what());
       continue;
     }
-    auto [it, inserted] = jobs_.emplace(id, std::move(entry));
-    auto& recovered = it->second;
+    auto& recovered = jobs_.add(id, std::move(entry));
     // The progress record matters only to a plate that was printing: its last line.
     if (progress_damage && !damage && recovered.job.status != JobStatus::printing) {
       spdlog::warn("job {}: {}; not needed by a job that is {}", id, progress_damage->message(),
@@ -312,9 +311,9 @@ void Daemon::prepare(JobEntry& entry) {
   post_work([this, id, kind, input, options, printer, dir, cancelled] {
     if (*cancelled) return;
     post_contained(fmt::format("job {}: preparing", id), [this, id] {
-      auto it = jobs_.find(id);
-      if (it != jobs_.end() && it->second.job.status == JobStatus::queued)
-        record(it->second, "preparing", JobStatus::preparing);
+      auto* queued = jobs_.find(id);
+      if (queued && queued->job.status == JobStatus::queued)
+        record(*queued, "preparing", JobStatus::preparing);
     });
     std::string failure;
     try {
@@ -335,8 +334,8 @@ void Daemon::prepare(JobEntry& entry) {
 }
 
 void Daemon::on_prepared(long long id, PreparedJob prepared) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || it->second.job.status != JobStatus::preparing) return;
+  auto* entry = jobs_.find(id);
+  if (!entry || entry->job.status != JobStatus::preparing) return;
   nlohmann::json plates = nlohmann::json::array();
   for (const auto& plate : prepared.plates) plates.push_back(plate.to_json());
   nlohmann::json artifacts = nlohmann::json::array();
@@ -347,9 +346,9 @@ void Daemon::on_prepared(long long id, PreparedJob prepared) {
       {"artifacts_dir", std::filesystem::absolute(prepared.artifacts_dir).string()}};
   // What the repair of a mesh job fixed, in the journal (and so in `zipfab log`).
   if (prepared.mesh_repair.is_object()) fields["mesh_repair"] = prepared.mesh_repair;
-  record(it->second, "prepared", JobStatus::ready, fields);
+  record(*entry, "prepared", JobStatus::ready, fields);
   if (prepared.plates.empty()) {
-    finish_without_prints(it->second);
+    finish_without_prints(*entry);
     return;
   }
   schedule();
@@ -363,28 +362,17 @@ void Daemon::finish_without_prints(JobEntry& entry) {
 }
 
 void Daemon::on_prepare_failed(long long id, const std::string& message) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || it->second.job.status != JobStatus::preparing) return;
-  record(it->second, "failed", JobStatus::failed, {{"message", message}});
-}
-
-Daemon::JobEntry* Daemon::active_job(const std::string& printer) {
-  for (auto& [id, entry] : jobs_) {
-    if (entry.job.printer != printer) continue;
-    auto status = entry.job.status;
-    if (status == JobStatus::printing || status == JobStatus::paused ||
-        status == JobStatus::awaiting_bed_clear)
-      return &entry;
-  }
-  return nullptr;
+  auto* entry = jobs_.find(id);
+  if (!entry || entry->job.status != JobStatus::preparing) return;
+  record(*entry, "failed", JobStatus::failed, {{"message", message}});
 }
 
 void Daemon::schedule() {
   if (stopping_) return;
   for (auto& [name, session] : sessions_) {
-    if (session->busy() || active_job(name)) continue;
-    for (auto& [id, entry] : jobs_) {
-      if (entry.job.printer != name || entry.job.status != JobStatus::ready) continue;
+    if (session->busy() || jobs_.active(name)) continue;
+    while (JobEntry* next = jobs_.oldest_ready(name)) {
+      auto& entry = *next;
       if (entry.job.plates.empty()) {  // stopped between its prepared and done events
         finish_without_prints(entry);
         continue;
@@ -492,15 +480,10 @@ bool Daemon::tick_step(Clock::time_point now) {
   for (auto& [name, session] : sessions_) {
     if (session->busy()) push_status(name);
   }
-  const bool waiting = std::any_of(jobs_.begin(), jobs_.end(), [](const auto& item) {
-    return item.second.job.status == JobStatus::ready && !item.second.waiting_for_printer.empty();
-  });
-  if (waiting && !stopping_) schedule();  // try the ports of offline printers again
+  // Try the ports of offline printers again.
+  if (jobs_.any_waiting_for_printer() && !stopping_) schedule();
   if (!stopping_) return false;
-  const bool printing = std::any_of(jobs_.begin(), jobs_.end(), [](const auto& item) {
-    return item.second.streaming && item.second.job.status == JobStatus::printing;
-  });
-  return !printing || now >= stop_deadline_;
+  return !jobs_.any_streaming() || now >= stop_deadline_;
 }
 
 void Daemon::begin_stop() {
@@ -545,7 +528,7 @@ void Daemon::finish_stop() {
   }
   // A simulator keeps running while a job on it is paused: it resumes after the restart.
   for (auto& [name, session] : sessions_) {
-    auto* entry = active_job(name);
+    auto* entry = jobs_.active(name);
     if (!entry || entry->job.status != JobStatus::paused) session->stop_simulator();
   }
   if (server_) server_->stop();

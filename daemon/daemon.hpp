@@ -22,6 +22,7 @@
 #include "daemon/job.hpp"
 #include "daemon/job_journal.hpp"
 #include "daemon/job_preparer.hpp"
+#include "daemon/job_queue.hpp"
 #include "daemon/journal_salvage.hpp"
 #include "daemon/printer_session.hpp"
 #include "daemon/rpc_methods.hpp"
@@ -42,25 +43,6 @@ class Daemon : public PrinterSessionListener {
   static void validate(const DaemonConfig& config);
 
  private:
-  struct JobEntry {
-    Job job;
-    std::unique_ptr<JobJournal> journal;
-    bool streaming = false;      // a streamer runs a plate of this job
-    nlohmann::json cancel_user;  // who asked for the cancel the streamer is running
-    // A pause recovered after a restart is being cancelled: the port is reopened to run the
-    // cancel G-code (heaters off) on the parked printer.
-    bool cancelling_restored = false;
-    std::string waiting_for_printer;  // why the port would not open, as last journalled
-    std::shared_ptr<std::atomic<bool>> cancelled = std::make_shared<std::atomic<bool>>(false);
-    printer::PrintJobState last_link;  // resend counters of the last "resends" event
-    std::chrono::steady_clock::time_point printing_since{};
-    double printing_s = 0;            // time spent printing on the current plate (for the ETA)
-    std::optional<std::string> mesh;  // the mesh profile the plates were sliced with ("" none)
-    // The parked printer needs attention (the streamer found its heaters or motors off, or the
-    // head moved): job.resume refuses what does not deal with it.
-    std::optional<printer::PauseAttention> attention;
-  };
-
   // Start-up.
   void recover_jobs();
   void recover_job(JobEntry& entry);
@@ -87,7 +69,6 @@ class Daemon : public PrinterSessionListener {
                    bool cancel_when_parked = false,
                    printer::ResumeMode mode = printer::ResumeMode::normal);
   static printer::ResumePoint resume_point_of(const Job& job);
-  JobEntry* active_job(const std::string& printer);
 
   // PrinterSessionListener (event loop thread).
   void on_plate_layer(long long job, int plate, const printer::PrintJobState& state) override;
@@ -139,10 +120,9 @@ class Daemon : public PrinterSessionListener {
   RpcMethods methods_;
   std::unique_ptr<ControlServer> server_;
   SystemdNotifier notifier_;
-  std::map<long long, JobEntry> jobs_;
+  JobQueue jobs_;
   std::map<std::string, std::unique_ptr<PrinterSession>> sessions_;
   std::map<std::string, bool> bed_clear_;
-  long long next_id_ = 1;
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_watchdog_{};
   std::chrono::steady_clock::time_point stop_deadline_{};

@@ -7,7 +7,9 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <limits>
+#include <map>
 #include <stdexcept>
 #include <type_traits>
 #include <utility>
@@ -102,6 +104,196 @@ void take(const Json& event, const char* key, T& into) {
     into = value_as<T>(*item, key);
 }
 
+// One journal event as an applier sees it: the event, its time, and how to refuse it.
+struct EventView {
+  const Json& event;
+  double time_s = 0;
+  std::function<std::runtime_error(const std::string&)> fail;
+
+  void progress(Job& job) const {
+    take(event, "last_acked_line", job.last_acked_line);
+    take(event, "last_acked_layer", job.last_acked_layer);
+    take(event, "commands_acked", job.commands_acked);
+  }
+  void message(Job& job) const {
+    if (auto item = event.find("message"); item != event.end() && item->is_string())
+      job.message = item->get<std::string>();
+  }
+};
+
+void clear_progress(Job& job) {
+  job.last_acked_line = 0;
+  job.last_acked_layer = -1;
+  job.commands_acked = 0;
+}
+
+void apply_submitted(Job& job, const EventView& e) {
+  take(e.event, "job", job.id);
+  take(e.event, "printer", job.printer);
+  if (auto item = e.event.find("kind"); item != e.event.end()) {
+    auto parsed = job_kind_from(item->get<std::string>());
+    if (!parsed) throw e.fail(fmt::format("unknown kind '{}'", excerpt(item->get<std::string>())));
+    job.kind = *parsed;
+  }
+  take(e.event, "input", job.input);
+  take(e.event, "name", job.name);
+  if (job.name.empty()) job.name = std::filesystem::path(job.input).stem().string();
+  take(e.event, "options", job.options);
+  take(e.event, "user", job.submitted_by);
+  job.submitted_at_unix_s = e.time_s;
+}
+
+void apply_prepared(Job& job, const EventView& e) {
+  job.plates.clear();
+  for (const auto& item : e.event.at("plates")) job.plates.push_back(PlateInfo::from_json(item));
+  // Journals written before design kinds had artifacts have none.
+  job.artifacts.clear();
+  if (auto item = e.event.find("artifacts"); item != e.event.end())
+    for (const auto& artifact : *item) job.artifacts.push_back(ArtifactInfo::from_json(artifact));
+  take(e.event, "artifacts_dir", job.artifacts_dir);
+}
+
+void apply_awaiting_bed_clear(Job& job, const EventView& e) {
+  take(e.event, "plate", job.plate);
+  job.pause.reset();
+  job.waiting_since_unix_s = e.time_s;
+  clear_progress(job);  // the plate that waits has not started
+}
+
+void apply_started(Job& job, const EventView& e) {
+  take(e.event, "plate", job.plate);
+  job.pause.reset();
+  job.message.clear();
+  job.waiting_since_unix_s = 0;
+  clear_progress(job);
+}
+
+void apply_layer(Job& job, const EventView& e) {
+  take(e.event, "plate", job.plate);
+  take(e.event, "layer", job.last_acked_layer);
+  take(e.event, "line", job.last_acked_line);
+  e.progress(job);
+}
+
+void apply_paused(Job& job, const EventView& e) {
+  const Json& event = e.event;
+  take(event, "plate", job.plate);
+  PauseRecord record;
+  const auto reason_text = event.at("reason").get<std::string>();
+  const auto reason = pause_reason_from(reason_text);
+  if (!reason || *reason == PauseReason::none)
+    throw e.fail(fmt::format("unknown pause reason '{}'", excerpt(reason_text)));
+  record.reason = *reason;
+  take(event, "message", record.message);
+  take(event, "layer", record.layer);
+  take(event, "z", record.marker_z);
+  if (auto position = event.find("position"); position != event.end()) {
+    take(*position, "x", record.x);
+    take(*position, "y", record.y);
+    take(*position, "z", record.z);
+    take(*position, "e", record.e);
+  }
+  take(event, "relative_e", record.relative_e);
+  take(event, "relative_xyz", record.relative_xyz);
+  take(event, "feed_mm_s", record.feed_mm_s);
+  take(event, "reheat_c", record.reheat_c);
+  take(event, "marker_line", record.marker_line);
+  take(event, "last_acked_line", record.last_acked_line);
+  record.since_unix_s = e.time_s;
+  job.pause = record;
+  e.message(job);
+  e.progress(job);
+  if (record.layer >= 0 && !event.contains("last_acked_layer")) job.last_acked_layer = record.layer;
+  job.waiting_since_unix_s = e.time_s;
+}
+
+void apply_resumed(Job& job, const EventView& e) {
+  take(e.event, "plate", job.plate);
+  job.pause.reset();
+  job.message.clear();
+  job.waiting_since_unix_s = 0;
+}
+
+void apply_requeued(Job& job, const EventView& e) {
+  job.plates.clear();
+  job.artifacts.clear();
+  job.artifacts_dir.clear();
+  job.plate = 0;
+  e.message(job);
+}
+
+void apply_ended(Job& job, const EventView& e) {  // cancelled, failed, interrupted
+  take(e.event, "plate", job.plate);
+  e.progress(job);
+  e.message(job);
+  job.pause.reset();
+  job.waiting_since_unix_s = 0;
+}
+
+void apply_cancelled(Job& job, const EventView& e) {
+  apply_ended(job, e);
+  if (e.event.contains("message")) return;
+  const auto user = e.event.value("user", Json::object());
+  job.message = user.contains("name") && user["name"].is_string()
+                    ? "cancelled by " + user["name"].get<std::string>()
+                    : "cancelled";
+}
+
+void apply_plate_done(Job& job, const EventView& e) {
+  take(e.event, "plate", job.plate);
+  e.progress(job);
+}
+
+void apply_stray_command(Job& job, const EventView& e) {
+  // The count is the streamer's, per plate: the job adds them up.
+  ++job.stray_acks;
+  if (e.event.value("ran_command", true)) ++job.stray_commands;
+}
+
+void apply_done(Job& job, const EventView& e) {
+  e.message(job);  // "2 plate(s) printed", "nothing to print; 3 artifacts in …"
+  job.pause.reset();
+  job.waiting_since_unix_s = 0;
+}
+
+void apply_message_only(Job& job, const EventView& e) {
+  e.message(job);  // waiting-for-printer: why the port could not be opened
+}
+
+using EventApplier = void (*)(Job&, const EventView&);
+
+// Every event this daemon knows, with what it takes from it besides the state (nullptr: only
+// the state). An event of another name is a newer daemon's: kept, and skipped.
+const std::map<std::string, EventApplier, std::less<>>& event_appliers() {
+  static const std::map<std::string, EventApplier, std::less<>> appliers{
+      {"submitted", apply_submitted},
+      {"preparing", nullptr},
+      {"prepared", apply_prepared},
+      {"ready", nullptr},
+      {"awaiting-bed-clear", apply_awaiting_bed_clear},
+      {"confirmed", nullptr},
+      {"started", apply_started},
+      {"layer", apply_layer},
+      {"paused", apply_paused},
+      {"resumed", apply_resumed},
+      {"resends", nullptr},
+      {"error", nullptr},
+      {"plate-done", apply_plate_done},
+      {"done", apply_done},
+      {"cancelled", apply_cancelled},
+      {"failed", apply_ended},
+      {"interrupted", apply_ended},
+      {"requeued", apply_requeued},
+      {"recovered", nullptr},
+      {"message", nullptr},
+      {"requested", nullptr},
+      {"waiting-for-printer", apply_message_only},
+      {"window", nullptr},
+      {"stray-command", apply_stray_command},
+  };
+  return appliers;
+}
+
 void apply_event(Job& job, const Json& event) {
   if (!event.is_object())
     throw std::runtime_error(fmt::format("job {}: a journal event that is not an object", job.id));
@@ -115,31 +307,8 @@ void apply_event(Job& job, const Json& event) {
     return std::runtime_error(
         fmt::format("job {}: journal event {} ({}): {}", job_id, seq, excerpt(type), what));
   };
-  static const std::array<std::string_view, 24> known{"submitted",
-                                                      "preparing",
-                                                      "prepared",
-                                                      "ready",
-                                                      "awaiting-bed-clear",
-                                                      "confirmed",
-                                                      "started",
-                                                      "layer",
-                                                      "paused",
-                                                      "resumed",
-                                                      "resends",
-                                                      "error",
-                                                      "plate-done",
-                                                      "done",
-                                                      "cancelled",
-                                                      "failed",
-                                                      "interrupted",
-                                                      "requeued",
-                                                      "recovered",
-                                                      "message",
-                                                      "requested",
-                                                      "waiting-for-printer",
-                                                      "window",
-                                                      "stray-command"};
-  if (std::find(known.begin(), known.end(), type) == known.end()) {
+  const auto applier = event_appliers().find(type);
+  if (applier == event_appliers().end()) {
     job.last_seq = std::max(job.last_seq, seq);
     return;  // a newer daemon's event: nothing this one knows to take from it
   }
@@ -155,131 +324,7 @@ void apply_event(Job& job, const Json& event) {
     if (!first && *next != job.status && !JobStateMachine::allowed(job.status, *next))
       throw fail(
           fmt::format("{} → {} is not a job transition", to_string(job.status), to_string(*next)));
-    const double time_s = event_time_s(event);
-    const auto take_progress = [&] {
-      take(event, "last_acked_line", job.last_acked_line);
-      take(event, "last_acked_layer", job.last_acked_layer);
-      take(event, "commands_acked", job.commands_acked);
-    };
-    const auto take_message = [&] {
-      if (auto item = event.find("message"); item != event.end() && item->is_string())
-        job.message = item->get<std::string>();
-    };
-
-    if (type == "submitted") {
-      take(event, "job", job.id);
-      take(event, "printer", job.printer);
-      if (auto item = event.find("kind"); item != event.end()) {
-        auto parsed = job_kind_from(item->get<std::string>());
-        if (!parsed)
-          throw fail(fmt::format("unknown kind '{}'", excerpt(item->get<std::string>())));
-        job.kind = *parsed;
-      }
-      take(event, "input", job.input);
-      take(event, "name", job.name);
-      if (job.name.empty()) job.name = std::filesystem::path(job.input).stem().string();
-      take(event, "options", job.options);
-      take(event, "user", job.submitted_by);
-      job.submitted_at_unix_s = time_s;
-    } else if (type == "prepared") {
-      job.plates.clear();
-      for (const auto& item : event.at("plates")) job.plates.push_back(PlateInfo::from_json(item));
-      // Journals written before design kinds had artifacts have none.
-      job.artifacts.clear();
-      if (auto item = event.find("artifacts"); item != event.end())
-        for (const auto& artifact : *item)
-          job.artifacts.push_back(ArtifactInfo::from_json(artifact));
-      take(event, "artifacts_dir", job.artifacts_dir);
-    } else if (type == "awaiting-bed-clear") {
-      take(event, "plate", job.plate);
-      job.pause.reset();
-      job.waiting_since_unix_s = time_s;
-      // The plate that waits has not started: no progress yet.
-      job.last_acked_line = 0;
-      job.last_acked_layer = -1;
-      job.commands_acked = 0;
-    } else if (type == "waiting-for-printer") {
-      take_message();  // why the port could not be opened
-    } else if (type == "started") {
-      take(event, "plate", job.plate);
-      job.pause.reset();
-      job.message.clear();
-      job.waiting_since_unix_s = 0;
-      job.last_acked_line = 0;
-      job.last_acked_layer = -1;
-      job.commands_acked = 0;
-    } else if (type == "layer") {
-      take(event, "plate", job.plate);
-      take(event, "layer", job.last_acked_layer);
-      take(event, "line", job.last_acked_line);
-      take_progress();
-    } else if (type == "paused") {
-      take(event, "plate", job.plate);
-      PauseRecord record;
-      const auto reason_text = event.at("reason").get<std::string>();
-      const auto reason = pause_reason_from(reason_text);
-      if (!reason || *reason == PauseReason::none)
-        throw fail(fmt::format("unknown pause reason '{}'", excerpt(reason_text)));
-      record.reason = *reason;
-      take(event, "message", record.message);
-      take(event, "layer", record.layer);
-      take(event, "z", record.marker_z);
-      if (auto position = event.find("position"); position != event.end()) {
-        take(*position, "x", record.x);
-        take(*position, "y", record.y);
-        take(*position, "z", record.z);
-        take(*position, "e", record.e);
-      }
-      take(event, "relative_e", record.relative_e);
-      take(event, "relative_xyz", record.relative_xyz);
-      take(event, "feed_mm_s", record.feed_mm_s);
-      take(event, "reheat_c", record.reheat_c);
-      take(event, "marker_line", record.marker_line);
-      take(event, "last_acked_line", record.last_acked_line);
-      record.since_unix_s = time_s;
-      job.pause = record;
-      take_message();
-      take_progress();
-      if (record.layer >= 0 && !event.contains("last_acked_layer"))
-        job.last_acked_layer = record.layer;
-      job.waiting_since_unix_s = time_s;
-    } else if (type == "resumed") {
-      take(event, "plate", job.plate);
-      job.pause.reset();
-      job.message.clear();
-      job.waiting_since_unix_s = 0;
-    } else if (type == "requeued") {
-      job.plates.clear();
-      job.artifacts.clear();
-      job.artifacts_dir.clear();
-      job.plate = 0;
-      take_message();
-    } else if (type == "cancelled" || type == "failed" || type == "interrupted") {
-      take(event, "plate", job.plate);
-      take_progress();
-      take_message();
-      if (type == "cancelled" && !event.contains("message")) {
-        const auto user = event.value("user", Json::object());
-        job.message = user.contains("name") && user["name"].is_string()
-                          ? "cancelled by " + user["name"].get<std::string>()
-                          : "cancelled";
-      }
-      job.pause.reset();
-      job.waiting_since_unix_s = 0;
-    } else if (type == "plate-done") {
-      take(event, "plate", job.plate);
-      take_progress();
-    } else if (type == "stray-command") {
-      // The count is the streamer's, per plate: the job adds them up.
-      ++job.stray_acks;
-      if (event.value("ran_command", true)) ++job.stray_commands;
-    } else if (type == "done") {
-      take_message();  // "2 plate(s) printed", "nothing to print; 3 artifacts in …"
-      job.pause.reset();
-      job.waiting_since_unix_s = 0;
-    }
-    // preparing, ready, confirmed, resends, error, message, requested, recovered, window:
-    // only the state.
+    if (applier->second) applier->second(job, EventView{event, event_time_s(event), fail});
     job.status = *next;
     job.last_seq = std::max(job.last_seq, seq);
   } catch (const Json::exception& error) {

@@ -32,10 +32,10 @@ PauseReason pause_reason_of(printer::PauseReason reason) {
 // ---- what the printers report ---------------------------------------------------------------
 
 void Daemon::on_plate_layer(long long id, int plate, const printer::PrintJobState& state) {
-  auto it = jobs_.find(id);
+  auto* found = jobs_.unfinished(id);
   // Layer -1 is the start G-code: the first layer event is the first printed layer.
-  if (it == jobs_.end() || is_final(it->second.job.status) || state.last_acked_layer < 0) return;
-  auto& entry = it->second;
+  if (!found || state.last_acked_layer < 0) return;
+  auto& entry = *found;
   const int layers = entry.job.plates.at(static_cast<std::size_t>(plate - 1)).layers;
   record(entry, "layer", entry.job.status,
          {{"plate", plate},
@@ -59,9 +59,9 @@ void Daemon::on_plate_layer(long long id, int plate, const printer::PrintJobStat
 }
 
 void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent& event) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || is_final(it->second.job.status)) return;
-  auto& entry = it->second;
+  auto* found = jobs_.unfinished(id);
+  if (!found) return;
+  auto& entry = *found;
   entry.journal->sync_progress();
   // Attention comes for a pause already waiting: its wait goes on.
   if (!event.attention || entry.job.status != JobStatus::paused)
@@ -95,9 +95,9 @@ void Daemon::on_plate_paused(long long id, int plate, const printer::PauseEvent&
 }
 
 void Daemon::on_plate_resumed(long long id, int plate, const printer::ResumeEvent& event) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || is_final(it->second.job.status)) return;
-  auto& entry = it->second;
+  auto* found = jobs_.unfinished(id);
+  if (!found) return;
+  auto& entry = *found;
   entry.attention.reset();
   if (event.timers_restored.empty()) return;
   std::string commands;
@@ -111,25 +111,24 @@ void Daemon::on_plate_resumed(long long id, int plate, const printer::ResumeEven
 }
 
 void Daemon::on_plate_message(long long id, int plate, const std::string& text) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || is_final(it->second.job.status)) return;
-  record(it->second, "message", it->second.job.status, {{"plate", plate}, {"message", text}},
-         false);
+  auto* found = jobs_.unfinished(id);
+  if (!found) return;
+  record(*found, "message", found->job.status, {{"plate", plate}, {"message", text}}, false);
 }
 
 void Daemon::on_plate_link(long long id, int plate, const std::string& event,
                            const nlohmann::json& fields) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end() || is_final(it->second.job.status)) return;
+  auto* found = jobs_.unfinished(id);
+  if (!found) return;
   nlohmann::json with = fields;
   with["plate"] = plate;
-  record(it->second, event, it->second.job.status, with, event == "stray-command");
+  record(*found, event, found->job.status, with, event == "stray-command");
 }
 
 void Daemon::on_plate_finished(long long id, int plate, const printer::PrintJobState& state) {
-  auto it = jobs_.find(id);
-  if (it == jobs_.end()) return;
-  auto& entry = it->second;
+  auto* found = jobs_.find(id);
+  if (!found) return;
+  auto& entry = *found;
   entry.streaming = false;
   if (is_final(entry.job.status)) return;
   entry.journal->write_progress(

@@ -64,7 +64,7 @@ nlohmann::json Daemon::job_json(JobEntry& entry) {
   return out;
 }
 
-Daemon::JobEntry& Daemon::job_param(const RpcCall& call) {
+JobEntry& Daemon::job_param(const RpcCall& call) {
   auto it = call.params.find("job");
   if (it != call.params.end() && !it->is_null()) {
     long long id = 0;
@@ -84,65 +84,77 @@ Daemon::JobEntry& Daemon::job_param(const RpcCall& call) {
     } else {
       throw RpcError(rpc_code::invalid_params, "job: expected a job number");
     }
-    auto found = jobs_.find(id);
-    if (found == jobs_.end()) throw RpcError(rpc_code::not_found, fmt::format("no job {}", id));
-    return found->second;
+    auto* found = jobs_.find(id);
+    if (!found) throw RpcError(rpc_code::not_found, fmt::format("no job {}", id));
+    return *found;
   }
   const std::string printer = printer_param(call, true);
-  if (auto* entry = active_job(printer)) return *entry;
-  for (auto& [id, entry] : jobs_) {
-    if (entry.job.printer == printer && entry.job.status == JobStatus::ready) return entry;
-  }
+  if (auto* entry = jobs_.active(printer)) return *entry;
+  if (auto* entry = jobs_.oldest_ready(printer)) return *entry;
   throw RpcError(rpc_code::not_found, fmt::format("printer {} has no active job", printer));
 }
 
-nlohmann::json Daemon::job_submit(const RpcCall& call) {
-  const std::string printer = printer_param(call, true);
-  std::string path = param_string(call, "path", false);
-  std::string file_name = param_string(call, "file_name", false);
+namespace {
+
+// What job.submit is to take in: a file the daemon reads (an absolute path) or the content itself.
+struct SubmitInput {
+  std::string path;  // "" when the content came in the request
+  std::string file_name;
   std::string content;
-  if (path.empty()) {
+};
+
+SubmitInput submit_input(const RpcCall& call) {
+  SubmitInput in{param_string(call, "path", false), param_string(call, "file_name", false), {}};
+  if (in.path.empty()) {
     if (!call.params.contains("content_base64"))
       throw RpcError(rpc_code::invalid_params, "path: required (or content_base64 and file_name)");
-    content = base64_decode(param_string(call, "content_base64", true));
-    if (file_name.empty())
+    in.content = base64_decode(param_string(call, "content_base64", true));
+    if (in.file_name.empty())
       throw RpcError(rpc_code::invalid_params, "file_name: required with content_base64");
   } else {
     // The file system would read only up to a NUL: "/etc/passwd\u0000.gcode" is /etc/passwd.
-    if (path.find('\0') != std::string::npos)
+    if (in.path.find('\0') != std::string::npos)
       throw RpcError(rpc_code::invalid_params, "path: contains a NUL character");
-    if (!std::filesystem::path(path).is_absolute())
+    if (!std::filesystem::path(in.path).is_absolute())
       throw RpcError(rpc_code::invalid_params,
                      fmt::format("path: '{}' is not absolute (the daemon has its own working "
                                  "directory)",
-                                 excerpt(path)));
+                                 excerpt(in.path)));
     try {
-      ::close(JobJournal::open_input(path).first);
+      ::close(JobJournal::open_input(in.path).first);
     } catch (const std::exception& error) {
       throw RpcError(rpc_code::invalid_params, fmt::format("path: {}", excerpt(error.what(), 240)));
     }
-    if (file_name.empty()) file_name = std::filesystem::path(path).filename().string();
+    if (in.file_name.empty()) in.file_name = std::filesystem::path(in.path).filename().string();
   }
-  if (file_name.find('/') != std::string::npos || file_name.find('\0') != std::string::npos ||
-      file_name == "." || file_name == ".." || file_name.size() > 200)
+  const std::string& name = in.file_name;
+  if (name.find('/') != std::string::npos || name.find('\0') != std::string::npos || name == "." ||
+      name == ".." || name.size() > 200)
     throw RpcError(rpc_code::invalid_params,
-                   fmt::format("file_name: '{}' is not a file name", excerpt(file_name)));
+                   fmt::format("file_name: '{}' is not a file name", excerpt(name)));
+  return in;
+}
 
-  std::optional<JobKind> kind;
+// "kind", else the file name's extension.
+JobKind submit_kind(const RpcCall& call, const std::string& file_name) {
   if (std::string text = param_string(call, "kind", false); !text.empty()) {
-    kind = job_kind_from(text);
+    const auto kind = job_kind_from(text);
     if (!kind)
       throw RpcError(rpc_code::invalid_params,
                      fmt::format("kind: '{}' is not design, stl or gcode", excerpt(text)));
-  } else {
-    kind = job_kind_for_file(file_name);
-    if (!kind)
-      throw RpcError(rpc_code::invalid_params,
-                     fmt::format("kind: cannot tell the kind of '{}' from its extension (.yaml, "
-                                 ".stl, .obj, .off, .ply, .3mf, .gcode): give kind",
-                                 excerpt(file_name)));
+    return *kind;
   }
+  const auto kind = job_kind_for_file(file_name);
+  if (!kind)
+    throw RpcError(rpc_code::invalid_params,
+                   fmt::format("kind: cannot tell the kind of '{}' from its extension (.yaml, "
+                               ".stl, .obj, .off, .ply, .3mf, .gcode): give kind",
+                               excerpt(file_name)));
+  return *kind;
+}
 
+// The job's options: the mesh and material profiles (each must resolve) and `set` overrides.
+nlohmann::json submit_options(const RpcCall& call) {
   nlohmann::json options = nlohmann::json::object();
   const profiles::ProfileLoader loader;
   for (const char* key : {"mesh", "material"}) {
@@ -164,30 +176,39 @@ nlohmann::json Daemon::job_submit(const RpcCall& call) {
     }
     options["set"] = *it;
   }
+  return options;
+}
+
+}  // namespace
+
+nlohmann::json Daemon::job_submit(const RpcCall& call) {
+  const std::string printer = printer_param(call, true);
+  const SubmitInput in = submit_input(call);
+  const JobKind kind = submit_kind(call, in.file_name);
+  const nlohmann::json options = submit_options(call);
   std::string name = param_string(call, "name", false);
   if (name.size() > 200) throw RpcError(rpc_code::invalid_params, "name: longer than 200 bytes");
-  if (name.empty()) name = std::filesystem::path(file_name).stem().string();
+  if (name.empty()) name = std::filesystem::path(in.file_name).stem().string();
 
-  const long long id = next_id_++;
+  const long long id = jobs_.take_id();
   const auto jobs_dir = config_.state_dir / "jobs";
   JobEntry entry;
   try {
     entry.journal = std::make_unique<JobJournal>(
-        path.empty() ? JobJournal::create_from_content(jobs_dir, id, file_name, content)
-                     : JobJournal::create(jobs_dir, id, file_name, path));
+        in.path.empty() ? JobJournal::create_from_content(jobs_dir, id, in.file_name, in.content)
+                        : JobJournal::create(jobs_dir, id, in.file_name, in.path));
   } catch (const std::exception& error) {
     throw RpcError(rpc_code::internal_error,
                    fmt::format("cannot create job {}: {}", id, error.what()));
   }
   entry.job.id = id;
-  auto [it, inserted] = jobs_.emplace(id, std::move(entry));
-  auto& job_entry = it->second;
+  auto& job_entry = jobs_.add(id, std::move(entry));
   record(job_entry, "submitted", JobStatus::queued,
          {{"printer", printer},
-          {"kind", std::string(to_string(*kind))},
-          {"input", file_name},
+          {"kind", std::string(to_string(kind))},
+          {"input", in.file_name},
           {"name", name},
-          {"source", path.empty() ? nlohmann::json(nullptr) : nlohmann::json(path)},
+          {"source", in.path.empty() ? nlohmann::json(nullptr) : nlohmann::json(in.path)},
           {"user", call.peer.to_json()},
           {"options", options}});
   prepare(job_entry);

@@ -60,7 +60,7 @@ nlohmann::json Daemon::printer_status_of(const std::string& name) {
   auto& session = *sessions_.at(name);
   nlohmann::json out = session.status();
   out["bed_clear"] = bed_clear_[name];
-  JobEntry* entry = active_job(name);
+  JobEntry* entry = jobs_.active(name);
   std::string state = session.busy() ? "printing" : "idle";
   if (!out["link_error"].is_null() && !entry) state = "offline";
   nlohmann::json job = nullptr;

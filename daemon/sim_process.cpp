@@ -79,6 +79,20 @@ std::filesystem::path SimProcess::ensure_running() {
 
   const std::string program =
       config_.program.empty() ? default_program().string() : config_.program;
+  std::vector<std::string> args = arguments(program);
+  const pid_t pid = spawn(args);
+  pid_ = pid;
+  child_ = true;
+  adopted_ = false;
+  wait_for_link(pid, program);
+  AtomicOutput files(pid_path_.parent_path());
+  files.open(pid_path_.filename().string()) << pid << "\n";
+  files.commit();
+  return link_path_;
+}
+
+// zipfab-sim's command line for this printer's `sim:` settings.
+std::vector<std::string> SimProcess::arguments(const std::string& program) const {
   std::vector<std::string> args = {
       program,
       "--link",
@@ -130,6 +144,11 @@ std::filesystem::path SimProcess::ensure_running() {
   }
   args.push_back("--idle-timeout-style");
   args.push_back(config_.idle_timeout_style);
+  return args;
+}
+
+// Starts the simulator in its own session, its output to the log; the pid.
+pid_t SimProcess::spawn(std::vector<std::string>& args) const {
   std::vector<char*> argv;
   for (auto& arg : args) argv.push_back(arg.data());
   argv.push_back(nullptr);
@@ -157,10 +176,11 @@ std::filesystem::path SimProcess::ensure_running() {
     ::_exit(127);
   }
   ::close(log_fd);
-  pid_ = pid;
-  child_ = true;
-  adopted_ = false;
-  // The simulator makes the symlink once the pty is open.
+  return pid;
+}
+
+// The simulator makes the symlink once the pty is open.
+void SimProcess::wait_for_link(pid_t pid, const std::string& program) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (!std::filesystem::exists(link_path_)) {
     int status = 0;
@@ -174,10 +194,6 @@ std::filesystem::path SimProcess::ensure_running() {
           fmt::format("simulated printer {}: {} made no pty within 10 s", printer_, program));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  AtomicOutput files(pid_path_.parent_path());
-  files.open(pid_path_.filename().string()) << pid << "\n";
-  files.commit();
-  return link_path_;
 }
 
 void SimProcess::stop() {

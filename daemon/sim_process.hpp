@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "daemon/daemon_config.hpp"
 
@@ -33,6 +34,9 @@ class SimProcess {
 
  private:
   bool alive(pid_t pid) const;
+  std::vector<std::string> arguments(const std::string& program) const;
+  pid_t spawn(std::vector<std::string>& args) const;
+  void wait_for_link(pid_t pid, const std::string& program);
   std::filesystem::path dir_;
   std::string printer_;
   SimConfig config_;
