@@ -11,7 +11,10 @@ constexpr char kAxes[4] = {'X', 'Y', 'Z', 'E'};
 }  // namespace
 
 void MotionModes::note_command(std::string_view command) {
-  const GcodeCommand c = GcodeCommand::parse(command);
+  note(GcodeCommand::parse(command));
+}
+
+void MotionModes::note(const GcodeCommand& c) {
   const std::string& name = c.name;
   if (name == "G90") {
     relative_xyz_ = false;

@@ -7,10 +7,13 @@
 
 namespace zipfab::printer {
 
+struct GcodeCommand;
+
 class MotionModes {
  public:
   // Notes one command as it is sent ("G1 X5 F1800", "M83", "G91", ...).
   void note_command(std::string_view command);
+  void note(const GcodeCommand& command);  // the same, already parsed
 
   bool relative_xyz() const { return relative_xyz_; }
   bool relative_e() const { return relative_e_; }

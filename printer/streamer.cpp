@@ -62,6 +62,10 @@ Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptio
       protocol_(options.max_line_bytes),
       host_pause_(settings),
       window_(options.window, options.credit_clean_lines),
+      lines_(SendWindow::Limits{
+          options.rx_buffer_bytes, options.command_buffer_lines,
+          std::max<std::size_t>(options.history_lines,
+                                4 * static_cast<std::size_t>(options.command_buffer_lines) + 16)}),
       idle_timeout_s_(settings.get(profiles::key::idle_timeout_s)),
       idle_timeout_stops_motors_(settings.get(profiles::key::idle_timeout_stops_motors)) {
   options_.history_lines = std::max<std::size_t>(
@@ -249,7 +253,7 @@ void Streamer::connect() {
       if (reply.kind == ReplyKind::ok) {
         if (reply.buffer_free) {
           firmware_.advanced_ok = true;
-          free_slots_ = *reply.buffer_free;
+          lines_.set_free_slots(*reply.buffer_free);
         }
         numbered = true;
         break;

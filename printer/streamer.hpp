@@ -24,6 +24,7 @@
 #include "printer/planner_watch.hpp"
 #include "printer/print_job_state.hpp"
 #include "printer/printer_reply.hpp"
+#include "printer/send_window.hpp"
 #include "printer/temperature_tracker.hpp"
 #include "printer/window_policy.hpp"
 
@@ -32,6 +33,8 @@ class Settings;
 }
 
 namespace zipfab::printer {
+
+struct GcodeCommand;
 
 // The handshake failed: nothing was printed.
 class StreamError : public std::runtime_error {
@@ -190,25 +193,8 @@ class Streamer {
 
  private:
   bool arcs_as_lines() const;
-  struct SourceRef {
-    std::uint64_t file_line = 0;
-    int layer = -1;
-    std::uint64_t end_offset = 0;
-  };
-  struct InFlight {
-    std::optional<std::int64_t> n;  // none: an unnumbered emergency command (M108)
-    std::size_t bytes = 0;
-    bool long_command = false;
-    bool m105 = false;
-    std::optional<SourceRef> source;
-    std::string command;
-  };
-  struct HistoryEntry {
-    std::int64_t n = 0;
-    std::string framed;
-    std::string command;
-    std::optional<SourceRef> source;
-  };
+  using InFlight = SendWindow::Line;
+  using HistoryEntry = SendWindow::Sent;
   enum class Phase {
     connecting,
     verifying,  // restore_pause(): M114 must show the printer still parked
@@ -225,8 +211,15 @@ class Streamer {
 
   void loop_once();
   void pump();
-  bool window_allows(std::size_t bytes) const;
+  // The pump's steps; each is false when nothing more can go now.
+  bool window_takes(const std::string& command) const;  // a new line of this text fits
+  bool resend_next();
+  bool send_from_file();  // an arc's next G1 line, a host line (the pause), or the next command
+  void take_host_line();
+  bool cut_arc(const std::string& text, const SourceRef& ref);  // for a firmware without arcs
   void send_new(const std::string& command, std::optional<SourceRef> source);
+  void send_new(const std::string& command, const GcodeCommand& parsed,
+                std::optional<SourceRef> source);
   void send_history(const HistoryEntry& entry);
   void write_line(const std::string& framed, InFlight entry);
   void send_probe();
@@ -304,17 +297,9 @@ class Streamer {
   std::optional<SourceRef> arc_ref_;
   bool source_done_ = false;
 
-  std::deque<InFlight> inflight_;
-  std::size_t inflight_bytes_ = 0;
-  int free_slots_ = -1;      // B of the last ok; -1 before the first
-  int max_free_slots_ = -1;  // largest B seen: the queue holds that + 1 when idle
-  std::size_t queued_known_ =
-      0;              // oldest lines in flight known to sit in the queue, not the RX ring
+  SendWindow lines_;  // in flight, history, the firmware's queue, the resend cursor
   int bare_oks_ = 0;  // oks without N in a row under ADVANCED_OK, no unnumbered line in flight
-  std::deque<HistoryEntry> history_;
   std::deque<std::string> queue_;  // host commands waiting to be sent
-  std::int64_t resend_next_ = 1;   // re-send cursor: [resend_next_, resend_end_]
-  std::int64_t resend_end_ = 0;
 
   bool settling_ = false;  // after a Resend: waiting for stale replies to end
   std::int64_t settle_line_ = 0;

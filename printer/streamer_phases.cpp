@@ -278,8 +278,7 @@ void Streamer::begin_cancel() {
   lookahead_.reset();
   source_done_ = true;
   // A heat wait or M0 in flight would hold the cancel back: the emergency parser breaks it.
-  bool waiting = std::any_of(inflight_.begin(), inflight_.end(),
-                             [](const InFlight& f) { return is_breakable_wait(f.command); });
+  bool waiting = lines_.any([](const InFlight& f) { return f.traits.breakable_wait; });
   if (waiting && firmware_.capability("EMERGENCY_PARSER")) {
     InFlight entry;
     entry.bytes = 5;

@@ -112,10 +112,8 @@ void Streamer::handle_line(const std::string& line) {
 }
 
 void Streamer::ack_front() {
-  InFlight entry = std::move(inflight_.front());
-  inflight_.pop_front();
-  inflight_bytes_ -= std::min(inflight_bytes_, entry.bytes);
-  if (!entry.m105) probe_rounds_ = 0;
+  InFlight entry = lines_.take_front();
+  if (!entry.traits.m105) probe_rounds_ = 0;
   if (entry.n && *entry.n == repeat_line_) repeats_ = 0;  // the troublesome line got through
   if (entry.n && !settling_) window_changed(window_.acknowledged());
   if (!entry.source) return;
@@ -138,22 +136,17 @@ void Streamer::ack_front() {
 void Streamer::ack_through_number(std::int64_t n) {
   // The firmware works in order: an ok for line n also covers every line sent before it
   // (their oks may have been lost).
-  bool present = std::any_of(inflight_.begin(), inflight_.end(),
-                             [&](const InFlight& f) { return f.n && *f.n == n; });
-  if (!present) return;  // an ok for a line no longer in flight (stale): nothing to do
-  while (!inflight_.empty()) {
-    bool last = inflight_.front().n && *inflight_.front().n == n;
-    ack_front();
-    if (last) break;
-  }
+  // An ok for a line no longer in flight (stale) covers nothing.
+  for (std::size_t count = lines_.count_through(n); count > 0; --count) ack_front();
 }
 
 // A move of the file acknowledged while streaming tells how deep the planner is.
 void Streamer::watch_planner(std::int64_t ok_line, int planner_free) {
-  const auto entry = std::find_if(inflight_.begin(), inflight_.end(),
+  const auto& in_flight = lines_.in_flight();
+  const auto entry = std::find_if(in_flight.begin(), in_flight.end(),
                                   [&](const InFlight& f) { return f.n && *f.n == ok_line; });
   bool move = false;
-  if (entry != inflight_.end() && entry->source && phase_ == Phase::streaming) {
+  if (entry != in_flight.end() && entry->source && phase_ == Phase::streaming) {
     const std::string& c = entry->command;
     move = c.size() >= 2 && c[0] == 'G' && c[1] >= '0' && c[1] <= '3' &&
            (c.size() == 2 || c[2] == ' ');
@@ -167,10 +160,8 @@ void Streamer::watch_planner(std::int64_t ok_line, int planner_free) {
 }
 
 void Streamer::handle_ok(const PrinterReply& reply) {
-  bool unnumbered =
-      std::any_of(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
-  bool m110 = std::any_of(inflight_.begin(), inflight_.end(),
-                          [](const InFlight& f) { return LineProtocol::is_m110(f.command); });
+  bool unnumbered = lines_.any([](const InFlight& f) { return !f.n; });
+  bool m110 = lines_.any([](const InFlight& f) { return LineProtocol::is_m110(f.command); });
   if (window_.classify(reply, unnumbered, m110) != WindowPolicy::OkKind::normal) {
     stray_ack(reply);
     return;
@@ -188,51 +179,28 @@ void Streamer::handle_ok(const PrinterReply& reply) {
   }
   if (reply.ok_line) {
     bare_oks_ = 0;
-    bool matched = std::any_of(inflight_.begin(), inflight_.end(),
-                               [&](const InFlight& f) { return f.n && *f.n == *reply.ok_line; });
+    const bool matched = lines_.count_through(*reply.ok_line) > 0;
     if (reply.planner_free) watch_planner(*reply.ok_line, *reply.planner_free);
     ack_through_number(*reply.ok_line);
-    queued_known_ = 0;
-    if (reply.buffer_free) {
-      free_slots_ = *reply.buffer_free;
-      max_free_slots_ = std::max(max_free_slots_, free_slots_);
-      // When the ok was sent its own line still held a slot: the queue held that line and
-      // `queued` more, the next ones we sent (the firmware reads in order). Only trusted
-      // when the ok was for the oldest line in flight and the next ones follow without a gap.
-      int size = std::min(options_.command_buffer_lines, max_free_slots_ + 1);
-      int queued = size - free_slots_ - 1;
-      if (matched && queued > 0) {
-        std::size_t count = 0;
-        std::int64_t expect = *reply.ok_line + 1;
-        for (const auto& f : inflight_) {
-          if (count == static_cast<std::size_t>(queued) || !f.n || *f.n != expect) break;
-          ++count;
-          ++expect;
-        }
-        queued_known_ = count;
-      }
-    }
+    lines_.note_queue(*reply.ok_line, matched, reply.buffer_free);
     return;
   }
-  queued_known_ = 0;
-  if (inflight_.empty()) return;
+  lines_.forget_queue();
+  if (lines_.empty()) return;
   // M105's ok carries temperatures: it covers every line before the oldest M105 in flight.
   if (reply.temperatures) {
-    auto it =
-        std::find_if(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return f.m105; });
-    if (it != inflight_.end()) {
-      auto count = static_cast<std::size_t>(it - inflight_.begin()) + 1;
+    const std::size_t count =
+        lines_.count_through_first([](const InFlight& f) { return f.traits.m105; });
+    if (count > 0) {
       for (std::size_t i = 0; i < count; ++i) ack_front();
       return;
     }
   }
   // With ADVANCED_OK every numbered line's ok names it: a bare ok is for the oldest unnumbered
   // line, and the firmware works in order, so it covers the numbered lines before that one.
-  if (firmware_.advanced_ok && inflight_.front().n) {
-    auto it =
-        std::find_if(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return !f.n; });
-    if (it != inflight_.end()) {
-      auto count = static_cast<std::size_t>(it - inflight_.begin()) + 1;
+  if (firmware_.advanced_ok && lines_.in_flight().front().n) {
+    const std::size_t count = lines_.count_through_first([](const InFlight& f) { return !f.n; });
+    if (count > 0) {
       for (std::size_t i = 0; i < count; ++i) ack_front();
       return;
     }
@@ -246,7 +214,7 @@ void Streamer::stray_ack(const PrinterReply& reply) {
   stray.ran_command = unknown_command_.empty();
   stray.firmware_said = unknown_command_;
   stray.ok = reply.raw;
-  for (const auto& f : inflight_) {
+  for (const auto& f : lines_.in_flight()) {
     if (f.n) stray.lines_in_flight.push_back(*f.n);
     if (f.source) stray.file_lines_in_flight.push_back(f.source->file_line);
   }
@@ -290,14 +258,15 @@ void Streamer::resync_lost_oks() {
   // Each probe was answered, yet only probes were acknowledged: the printer is idle and has
   // everything it ever took. Every line is numbered, so taking the lines in flight as
   // acknowledged is safe: a line it lacks, it asks for again when the next one arrives.
+  const auto& in_flight = lines_.in_flight();
   const std::string lines =
-      inflight_.front().n && inflight_.back().n
-          ? fmt::format("lines {} to {}", *inflight_.front().n, *inflight_.back().n)
+      in_flight.front().n && in_flight.back().n
+          ? fmt::format("lines {} to {}", *in_flight.front().n, *in_flight.back().n)
           : "the lines in flight";
   message("the printer answers, but the oks of " + lines +
           " never came (lost, or they carry no line number): taken as acknowledged");
-  while (!inflight_.empty()) ack_front();
-  queued_known_ = 0;
+  while (!lines_.empty()) ack_front();
+  lines_.forget_queue();
   probe_rounds_ = 0;
 }
 
@@ -312,9 +281,9 @@ bool Streamer::bare_ok_means_plain_oks() {
   message(
       "the printer's oks stopped naming their lines (ADVANCED_OK): each ok now acknowledges the "
       "oldest line, and one line is sent at a time");
-  for (int earlier = 0; earlier < bare_oks_ - 1 && !inflight_.empty(); ++earlier) ack_front();
+  for (int earlier = 0; earlier < bare_oks_ - 1 && !lines_.empty(); ++earlier) ack_front();
   bare_oks_ = 0;
-  return !inflight_.empty();
+  return !lines_.empty();
 }
 
 void Streamer::handle_resend(std::int64_t line) {
@@ -327,11 +296,8 @@ void Streamer::handle_resend(std::int64_t line) {
   }
   if (repeats_ > options_.max_resend_repeats) {
     std::string file_line;
-    for (const auto& entry : history_) {
-      if (entry.n == line && entry.source) {
-        file_line = fmt::format(" (file line {}: {})", entry.source->file_line, entry.command);
-      }
-    }
+    if (const HistoryEntry* entry = lines_.find_sent(line); entry && entry->source)
+      file_line = fmt::format(" (file line {}: {})", entry->source->file_line, entry->command);
     finish(JobState::failed,
            fmt::format("the printer rejected line {}{} {} times in a row: the link corrupts "
                        "data (cable, noise, or a wrong serial_baud)",
@@ -344,14 +310,15 @@ void Streamer::handle_resend(std::int64_t line) {
   }
   window_changed(window_.line_error(fmt::format("the printer refused a line (Resend: {})", line)));
   // Lines before the requested one were accepted.
-  while (!inflight_.empty() && inflight_.front().n && *inflight_.front().n < line) ack_front();
-  while (!inflight_.empty() && !inflight_.front().n) ack_front();
-  stale_expected_ = inflight_.size();
-  queued_known_ = 0;
+  auto front = [&]() -> const InFlight& { return lines_.in_flight().front(); };
+  while (!lines_.empty() && front().n && *front().n < line) ack_front();
+  while (!lines_.empty() && !front().n) ack_front();
+  stale_expected_ = lines_.in_flight().size();
+  lines_.forget_queue();
   settling_ = true;
   settle_line_ = line;
   // Stale replies come for as long as the bytes in flight take on the wire, and then some.
-  double wire_s = options_.baud > 0 ? 3.0 * 10.0 * static_cast<double>(inflight_bytes_) /
+  double wire_s = options_.baud > 0 ? 3.0 * 10.0 * static_cast<double>(lines_.bytes_in_flight()) /
                                           static_cast<double>(options_.baud)
                                     : 0.0;
   settle_quiet_ = seconds(std::max(options_.resend_quiet_s, wire_s));
@@ -361,9 +328,7 @@ void Streamer::handle_resend(std::int64_t line) {
 
 void Streamer::finish_settle() {
   settling_ = false;
-  queued_known_ = 0;
-  inflight_.clear();  // rejected or flushed: none of them is in the firmware any more
-  inflight_bytes_ = 0;
+  lines_.clear_in_flight();  // rejected or flushed: none of them is in the firmware any more
   std::int64_t last = protocol_.last_line_number();
   if (settle_line_ == last + 1) return;  // it has everything we sent
   if (settle_line_ > last + 1 || settle_line_ < 1) {
@@ -372,8 +337,7 @@ void Streamer::finish_settle() {
                        last));
     return;
   }
-  resend_next_ = settle_line_;
-  resend_end_ = last;
+  lines_.resend(settle_line_, last);
 }
 
 void Streamer::handle_error(const PrinterReply& reply) {

@@ -28,18 +28,17 @@ inline std::string command_word(std::string_view command) {
   return GcodeCommand::parse(command).name;
 }
 
-// Commands that may keep the firmware from answering for a long time (homing, probing, heat
-// waits, planner drains, dwell, operator waits): the silence timeout does not apply to them.
-inline bool is_long_command(std::string_view command) {
-  const std::string word = command_word(command);
+// Commands (by their name, as GcodeCommand reads it) that may keep the firmware from answering
+// for a long time (homing, probing, heat waits, planner drains, dwell, operator waits): the
+// silence timeout does not apply to them.
+inline bool is_long_command(const std::string& word) {
   return word == "G28" || word == "G29" || word == "M109" || word == "M190" || word == "M191" ||
          word == "M400" || word == "M0" || word == "M1" || word == "G4" || word == "M600" ||
          word == "M303" || word == "M116" || word == "G34" || word == "M226";
 }
 
 // Waits that M108 (emergency parser) can break.
-inline bool is_breakable_wait(std::string_view command) {
-  const std::string word = command_word(command);
+inline bool is_breakable_wait(const std::string& word) {
   return word == "M109" || word == "M190" || word == "M191" || word == "M0" || word == "M1";
 }
 
@@ -52,8 +51,7 @@ inline std::shared_ptr<spdlog::logger> logger() {
 }
 
 // G2 or G3 (not G20, G21, G28, ...).
-inline bool is_arc(std::string_view command) {
-  const std::string word = command_word(command);
+inline bool is_arc(const std::string& word) {
   return word == "G2" || word == "G3";
 }
 

@@ -23,9 +23,8 @@ void Streamer::check_timers(Clock::time_point now) {
     if (now >= settle_deadline_) finish_settle();
     return;
   }
-  if (!inflight_.empty() && !stalled_) {
-    bool long_running = std::any_of(inflight_.begin(), inflight_.end(),
-                                    [](const InFlight& f) { return f.long_command; });
+  if (!lines_.empty() && !stalled_) {
+    bool long_running = lines_.any([](const InFlight& f) { return f.traits.long_command; });
     double limit = probes_sent_ > 0 ? options_.probe_timeout_s
                    : long_running   ? options_.long_command_timeout_s
                                     : options_.reply_timeout_s;
@@ -64,9 +63,8 @@ void Streamer::poll_temperatures(Clock::time_point now) {
     return;
   }
   next_temperature_poll_ = now + seconds(options_.printing_poll_s);
-  const bool pending =
-      std::any_of(inflight_.begin(), inflight_.end(), [](const InFlight& f) { return f.m105; }) ||
-      std::find(queue_.begin(), queue_.end(), "M105") != queue_.end();
+  const bool pending = lines_.any([](const InFlight& f) { return f.traits.m105; }) ||
+                       std::find(queue_.begin(), queue_.end(), "M105") != queue_.end();
   if (!pending) queue_.push_back("M105");
 }
 

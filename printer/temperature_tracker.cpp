@@ -17,7 +17,10 @@ void TemperatureTracker::update(const Temperatures& temperatures, Clock::time_po
 }
 
 void TemperatureTracker::note_command(std::string_view command) {
-  const GcodeCommand c = GcodeCommand::parse(command);
+  note(GcodeCommand::parse(command));
+}
+
+void TemperatureTracker::note(const GcodeCommand& c) {
   std::string heater;
   if (c.name == "M104" || c.name == "M109") {
     heater = "T";

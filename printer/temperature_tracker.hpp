@@ -11,6 +11,8 @@
 
 namespace zipfab::printer {
 
+struct GcodeCommand;
+
 struct HeaterState {
   double current_c = 0;
   double target_c = 0;
@@ -26,6 +28,7 @@ class TemperatureTracker {
   // A command we send: M104/M109 (hotend) and M140/M190 (bed) targets are noted at once, so
   // the tracker knows the targets even before the firmware reports them.
   void note_command(std::string_view command);
+  void note(const GcodeCommand& command);  // the same, already parsed
 
   HeaterState hotend() const { return get("T"); }
   HeaterState bed() const { return get("B"); }
