@@ -97,11 +97,7 @@ inline NoiseFigures run_noise_case(const NoiseCase& c, const std::filesystem::pa
   std::filesystem::create_directories(dir);
   const auto gcode = dir / "segments.gcode";
   const auto commands = noise_gcode(gcode, c.moves);
-  sim::SimOptions o;
-  o.advanced_ok = true;
-  o.baud = 115200;
-  o.reply_latency_s = 0.004;
-  o.serial_poll_s = 0.002;
+  auto o = sim::SimOptions::usb_board();
   o.time_scale = c.time_scale;
   o.corrupt_rate = c.corrupt_rate;
   o.drop_ok_rate = c.drop_ok_rate;

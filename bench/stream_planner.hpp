@@ -41,12 +41,7 @@ struct PlannerFigures {
 };
 
 inline PlannerFigures run_planner_case(const PlannerCase& c) {
-  printer::sim::SimOptions o;
-  o.advanced_ok = true;
-  o.baud = 115200;
-  o.reply_latency_s = 0.004;
-  o.serial_poll_s = 0.002;
-  o.time_scale = 1;
+  auto o = printer::sim::SimOptions::usb_board();
   o.heat_time_scale = 0;  // heating is instant: the minute is all printing
   printer::sim::SimPrinter printer_sim(o);
   printer_sim.start();

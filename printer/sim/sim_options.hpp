@@ -74,6 +74,19 @@ struct SimOptions {
   std::string link_path;         // --link PATH: symlink to the pty's slave end ("" = none)
   std::string trace_path;        // --trace FILE: JSON lines, see docs/protocol-sim.md ("" = none)
   bool record_in_memory = true;  // keep the trace for SimPrinter::executed() (off in zipfab-sim)
+
+  // A Marlin 2 board on USB as the link's tests and benchmarks take it: ADVANCED_OK, paced at
+  // 115200 baud, answering 4 ms after a line, its main loop reading the receive ring every 1-3
+  // ms (so a flush cuts the next line at any byte), moving in real time.
+  static SimOptions usb_board() {
+    SimOptions o;
+    o.advanced_ok = true;
+    o.baud = 115200;
+    o.reply_latency_s = 0.004;
+    o.serial_poll_s = 0.002;
+    o.time_scale = 1;
+    return o;
+  }
 };
 
 }  // namespace zipfab::printer::sim

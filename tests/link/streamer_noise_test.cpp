@@ -46,15 +46,11 @@ NoiseRun noisy_run(const std::string& name, const NoiseCase& c) {
   shape.layers = 8;
   shape.feed_mm_min = 300;  // 1 mm segments at 5 mm/s: 200 ms each on the printer
   result.gcode = make_gcode(test_dir("noise-" + name) / "part.gcode", shape);
-  printer::sim::SimOptions sim;
-  sim.advanced_ok = true;
-  sim.baud = 115200;
-  sim.reply_latency_s = 0.004;
+  auto sim = printer::sim::SimOptions::usb_board();
   // ... here 10 ms, three times what the host needs to send one: the planner and the queue
   // fill as on a printing printer, and lines wait in the ring, where a flush cuts one at any
   // byte.
   sim.time_scale = 0.05;
-  sim.serial_poll_s = 0.002;  // Marlin's main loop reads the ring every 1-3 ms
   sim.corrupt_rate = c.corrupt_rate;
   sim.drop_ok_rate = c.drop_ok_rate;
   sim.seed = c.seed;

@@ -17,12 +17,7 @@ SimRun planner_run(const std::string& name, int feed_mm_min, int commands) {
   shape.layers = 2;
   shape.feed_mm_min = feed_mm_min;
   const auto gcode = make_gcode(test_dir("planner-" + name) / "part.gcode", shape);
-  printer::sim::SimOptions sim;
-  sim.advanced_ok = true;
-  sim.baud = 115200;
-  sim.reply_latency_s = 0.004;
-  sim.serial_poll_s = 0.002;
-  sim.time_scale = 1;
+  const auto sim = printer::sim::SimOptions::usb_board();
   auto settings = profiles::Settings::defaults();
   auto options = fast_options(settings);
   options.window = printer::WindowMode::ping_pong;
