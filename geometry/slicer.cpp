@@ -15,24 +15,25 @@ namespace zipfab::geometry {
 
 using profiles::Region;
 
-LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& settings,
-                         bool embed_mesh) {
-  const std::string name = mesh.source().empty() ? std::string("mesh") : mesh.source();
-  const MeshTopology topology(mesh);
-  const BuildVolume volume = BuildVolume::from(settings);
-  MeshCheck::check(mesh, topology, volume);
+namespace {
 
-  // Placement: the translation is applied while cutting, the mesh itself is not copied.
+struct Placement {
+  double dx = 0, dy = 0;  // mm, applied while cutting: the mesh itself is not copied
+  BoundingBox3 part_box;
+};
+
+// Where the part goes on the bed (centred when center_part); outside the usable bed is refused.
+Placement place(const TriangleMesh& mesh, const profiles::Settings& settings,
+                const BuildVolume& volume, const std::string& name) {
   const BoundingBox3 box = mesh.bounding_box();
-  double dx = 0, dy = 0;
+  Placement at;
   if (settings.get(profiles::key::center_part)) {
-    dx = volume.bed_width / 2 - (box.min_x + box.max_x) / 2;
-    dy = volume.bed_depth / 2 - (box.min_y + box.max_y) / 2;
+    at.dx = volume.bed_width / 2 - (box.min_x + box.max_x) / 2;
+    at.dy = volume.bed_depth / 2 - (box.min_y + box.max_y) / 2;
   }
-  LayerStack stack;
-  stack.part_box = {box.min_x + dx, box.min_y + dy, 0,
-                    box.max_x + dx, box.max_y + dy, box.max_z - box.min_z};
-  const auto& pb = stack.part_box;
+  at.part_box = {box.min_x + at.dx, box.min_y + at.dy, 0,
+                 box.max_x + at.dx, box.max_y + at.dy, box.max_z - box.min_z};
+  const auto& pb = at.part_box;
   constexpr double slack = 1e-6;
   if (pb.min_x < volume.bed_margin - slack || pb.min_y < volume.bed_margin - slack ||
       pb.max_x > volume.bed_width - volume.bed_margin + slack ||
@@ -44,35 +45,71 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
                     name, pb.min_x, pb.max_x, pb.min_y, pb.max_y, volume.bed_margin,
                     volume.bed_width - volume.bed_margin, volume.bed_margin,
                     volume.bed_depth - volume.bed_margin));
+  return at;
+}
+
+// Every printed layer's islands, cut in one sweep over the mesh and simplified once here, so
+// that every offset and clip below, and the walls, work on them; placeholders stay empty.
+std::vector<std::vector<Island>> cut_layers(const TriangleMesh& mesh, const MeshTopology& topology,
+                                            const std::vector<PlannedLayer>& planned,
+                                            const Placement& at,
+                                            const profiles::Settings& settings) {
+  const double min_z = mesh.bounding_box().min_z;
+  std::vector<double> heights;
+  std::vector<std::size_t> printed;
+  for (const auto& layer : planned) {
+    if (layer.region == Region::placeholder) continue;
+    heights.push_back(min_z + layer.cut_z);
+    printed.push_back(static_cast<std::size_t>(layer.index));
+  }
+  std::vector<std::vector<Island>> islands(planned.size());
+  auto cuts = MeshSlicer(mesh, topology).slice(heights, at.dx, at.dy);
+  const PathSimplifier simplifier(settings.get(profiles::key::path_resolution_mm),
+                                  settings.get(profiles::key::path_deviation_mm));
+  for (std::size_t i = 0; i < printed.size(); ++i) {
+    simplifier.simplify(cuts[i]);
+    islands[printed[i]] = std::move(cuts[i]);
+  }
+  return islands;
+}
+
+// Where layer i is supported: inside every layer within top_layers above and bottom_layers
+// below it (solid elsewhere); the placeholder and beyond the part count as empty.
+ClipperLib::Paths supported_area(std::size_t i, const std::vector<PlannedLayer>& planned,
+                                 const std::vector<ClipperLib::Paths>& outlines, int top_layers,
+                                 int bottom_layers) {
+  std::vector<const ClipperLib::Paths*> neighbours;
+  const auto index = static_cast<int>(i);
+  const auto n = static_cast<int>(planned.size());
+  for (int j = index - bottom_layers; j <= index + top_layers; ++j) {
+    if (j == index) continue;
+    const bool usable = j >= 0 && j < n && planned[j].region != Region::placeholder;
+    neighbours.push_back(usable ? &outlines[j] : nullptr);
+  }
+  return neighbours.empty() ? outlines[i] : ToolpathGenerator::intersect_all(neighbours);
+}
+
+}  // namespace
+
+LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& settings,
+                         bool embed_mesh) {
+  const std::string name = mesh.source().empty() ? std::string("mesh") : mesh.source();
+  const MeshTopology topology(mesh);
+  const BuildVolume volume = BuildVolume::from(settings);
+  MeshCheck::check(mesh, topology, volume);
+  const Placement at = place(mesh, settings, volume, name);
+  LayerStack stack;
+  stack.part_box = at.part_box;
 
   LayerPlan plan;
   try {
-    plan = LayerPlan::make(pb.max_z, LayerPlanParams::from(settings, embed_mesh));
+    plan = LayerPlan::make(at.part_box.max_z, LayerPlanParams::from(settings, embed_mesh));
   } catch (const InputError& error) {  // too thin: name the file
     throw MeshError(fmt::format("{}: {}", name, error.what()));
   }
   const auto& planned = plan.layers();
   const std::size_t n = planned.size();
-
-  // Cut every printed layer in one sweep over the mesh.
-  std::vector<double> heights;
-  std::vector<std::size_t> cut_layers;
-  for (const auto& layer : planned) {
-    if (layer.region == Region::placeholder) continue;
-    heights.push_back(box.min_z + layer.cut_z);
-    cut_layers.push_back(static_cast<std::size_t>(layer.index));
-  }
-  std::vector<std::vector<Island>> islands(n);
-  {
-    auto cuts = MeshSlicer(mesh, topology).slice(heights, dx, dy);
-    // Simplified once here, so that every offset and clip below, and the walls, work on it.
-    const PathSimplifier simplifier(settings.get(profiles::key::path_resolution_mm),
-                                    settings.get(profiles::key::path_deviation_mm));
-    for (std::size_t i = 0; i < cut_layers.size(); ++i) {
-      simplifier.simplify(cuts[i]);
-      islands[cut_layers[i]] = std::move(cuts[i]);
-    }
-  }
+  const auto islands = cut_layers(mesh, topology, planned, at, settings);
   std::vector<ClipperLib::Paths> outlines(n);
   for (std::size_t i = 0; i < n; ++i) outlines[i] = flatten(islands[i]);
 
@@ -98,18 +135,7 @@ LayerStack Slicer::slice(const TriangleMesh& mesh, const profiles::Settings& set
     context.layer_height = layer.height;
     const profiles::LayerRule rule = rules.resolve(layer.region, layer.region_layer, context);
     if (layer.region != Region::placeholder && rule.extrude && !islands[i].empty()) {
-      // Solid where any of the layers within top_layers above or bottom_layers below is
-      // missing there; the placeholder and beyond the part count as empty.
-      std::vector<const ClipperLib::Paths*> neighbours;
-      const auto index = static_cast<int>(i);
-      for (int j = index - bottom_layers; j <= index + top_layers; ++j) {
-        if (j == index) continue;
-        const bool usable =
-            j >= 0 && j < static_cast<int>(n) && planned[j].region != Region::placeholder;
-        neighbours.push_back(usable ? &outlines[j] : nullptr);
-      }
-      const ClipperLib::Paths supported =
-          neighbours.empty() ? outlines[i] : ToolpathGenerator::intersect_all(neighbours);
+      const auto supported = supported_area(i, planned, outlines, top_layers, bottom_layers);
       out.paths =
           PathOrder::order(generator.generate(islands[i], supported, rule, layer.index), nozzle);
     }

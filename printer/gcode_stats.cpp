@@ -83,6 +83,45 @@ const LayerStats* GcodeStats::layer(int index) const {
   return nullptr;
 }
 
+namespace {
+
+// An extruding move into its layer's feature and into the extrusion box.
+void add_extrusion(GcodeStats& stats, LayerStats& layer, const GcodeMove& move) {
+  if (!layer.z) layer.z = move.to.z;
+  const std::string name = move.feature.empty() ? "unknown" : std::string(move.feature);
+  auto& feature = layer.features[name];
+  feature.filament_mm += move.delta_e;
+  feature.path_mm += move.length;
+  ++feature.moves;
+  auto& box = stats.extrusion_box;
+  for (const auto& p : {move.from, move.to}) {
+    if (!stats.has_extrusion) {
+      stats.has_extrusion = true;
+      box = {p.x, p.y, p.z, p.x, p.y, p.z};
+    }
+    box.min_x = std::min(box.min_x, p.x);
+    box.min_y = std::min(box.min_y, p.y);
+    box.min_z = std::min(box.min_z, p.z);
+    box.max_x = std::max(box.max_x, p.x);
+    box.max_y = std::max(box.max_y, p.y);
+    box.max_z = std::max(box.max_z, p.z);
+  }
+}
+
+// The whole file's features, filament, travel and retractions: the sums of its layers'.
+void add_up_layers(GcodeStats& stats) {
+  for (const auto& layer : stats.layers) {
+    for (const auto& [name, feature] : layer.features) {
+      stats.features[name].add(feature);
+      stats.filament_mm += feature.filament_mm;
+    }
+    stats.travel_mm += layer.travel_mm;
+    stats.retractions += layer.retractions;
+  }
+}
+
+}  // namespace
+
 GcodeStats compute_gcode_stats(std::istream& in, double acceleration_mm_s2) {
   GcodeStats stats;
   GcodeReader reader;
@@ -133,29 +172,10 @@ GcodeStats compute_gcode_stats(std::istream& in, double acceleration_mm_s2) {
       estimate.add_move(dx, dy, dz, move->delta_e, move->feed_mm_min / 60.0);
     }
     switch (move->kind) {
-      case MoveKind::extrusion: {
-        if (!current->z) current->z = move->to.z;
-        const std::string name = move->feature.empty() ? "unknown" : std::string(move->feature);
-        auto& feature = current->features[name];
-        feature.filament_mm += move->delta_e;
-        feature.path_mm += move->length;
-        ++feature.moves;
-        auto& box = stats.extrusion_box;
-        for (const auto& p : {move->from, move->to}) {
-          if (!stats.has_extrusion) {
-            stats.has_extrusion = true;
-            box = {p.x, p.y, p.z, p.x, p.y, p.z};
-          }
-          box.min_x = std::min(box.min_x, p.x);
-          box.min_y = std::min(box.min_y, p.y);
-          box.min_z = std::min(box.min_z, p.z);
-          box.max_x = std::max(box.max_x, p.x);
-          box.max_y = std::max(box.max_y, p.y);
-          box.max_z = std::max(box.max_z, p.z);
-        }
+      case MoveKind::extrusion:
+        add_extrusion(stats, *current, *move);
         in_retraction = false;
         break;
-      }
       case MoveKind::retraction:
       case MoveKind::wipe:
         if (!in_retraction) ++current->retractions;
@@ -175,14 +195,7 @@ GcodeStats compute_gcode_stats(std::istream& in, double acceleration_mm_s2) {
   stats.commands = reader.command_count();
   stats.host_lines = reader.host_lines();
   stats.estimated_time_s = estimate.total_s();
-  for (const auto& layer : stats.layers) {
-    for (const auto& [name, feature] : layer.features) {
-      stats.features[name].add(feature);
-      stats.filament_mm += feature.filament_mm;
-    }
-    stats.travel_mm += layer.travel_mm;
-    stats.retractions += layer.retractions;
-  }
+  add_up_layers(stats);
   return stats;
 }
 

@@ -277,134 +277,134 @@ std::optional<Position> ReplyParser::parse_position(std::string_view text) {
   return pos;
 }
 
+namespace {
+
+// Each kind of reply from its trimmed text `t`, into `reply` (raw already set).
+
+// ok, ok N12 P15 B3, ok T:...
+void parse_ok(std::string_view t, PrinterReply& reply) {
+  reply.kind = ReplyKind::ok;
+  const std::string_view rest = trim(t.substr(2));
+  for (std::string_view token : split_ws(rest)) {
+    if (token.size() < 2) continue;
+    const char key = token[0];
+    if (key != 'N' && key != 'P' && key != 'B') continue;
+    const auto v = to_number<std::int64_t>(token.substr(1));
+    if (!v) continue;  // "B:60.0" is a temperature, not a buffer count
+    if (key == 'N') reply.ok_line = *v;
+    if (key == 'P') reply.planner_free = static_cast<int>(*v);
+    if (key == 'B') reply.buffer_free = static_cast<int>(*v);
+  }
+  if (rest.find("T:") != std::string_view::npos || rest.find("B:") != std::string_view::npos)
+    reply.temperatures = ReplyParser::parse_temperatures(rest);
+}
+
+// Resend: 13 / Resend:13 / rs 13 / rs N13
+void parse_resend(std::string_view t, PrinterReply& reply) {
+  std::string_view rest = trim(t.substr(starts_with_nocase(t, "resend") ? 6 : 2));
+  if (!rest.empty() && rest.front() == ':') rest = trim(rest.substr(1));
+  if (!rest.empty() && (rest.front() == 'N' || rest.front() == 'n')) {
+    rest.remove_prefix(1);
+    if (!rest.empty() && rest.front() == ':') rest.remove_prefix(1);
+  }
+  reply.kind = ReplyKind::resend;
+  reply.line = leading_int(rest);
+  reply.text = std::string(t);
+}
+
+void parse_error(std::string_view t, PrinterReply& reply) {
+  reply.kind = ReplyKind::error;
+  const std::string_view text = trim(t.substr(6));
+  reply.text = std::string(text);
+  reply.error = classify_error(text);
+  if (const auto ll = text.find("Last Line:"); ll != std::string_view::npos)
+    reply.line = leading_int(text.substr(ll + 10));
+  if (const auto id = text.find("Heater_ID:"); id != std::string_view::npos)
+    reply.heater_id = std::string(trim(text.substr(id + 10)));
+}
+
+void parse_action(std::string_view t, PrinterReply& reply) {
+  reply.kind = ReplyKind::action;
+  const std::string_view rest = trim(t.substr(9));
+  const auto space = rest.find(' ');
+  const std::string_view word = rest.substr(0, space);
+  reply.action = classify_action(word);
+  if (reply.action == ActionKind::other)
+    reply.action_arg = std::string(rest);
+  else if (space != std::string_view::npos)
+    reply.action_arg = std::string(trim(rest.substr(space)));
+  reply.text = std::string(rest);
+}
+
+// echo:..., and echo:busy: processing / paused for user / paused for input
+void parse_echo(std::string_view t, PrinterReply& reply) {
+  const std::string_view text = trim(t.substr(5));
+  reply.text = std::string(text);
+  if (!starts_with(text, "busy:")) {
+    reply.kind = ReplyKind::echo;
+    return;
+  }
+  reply.kind = ReplyKind::busy;
+  const std::string_view what = trim(text.substr(5));
+  if (what == "processing")
+    reply.busy = BusyKind::processing;
+  else if (what == "paused for user")
+    reply.busy = BusyKind::paused_for_user;
+  else if (what == "paused for input")
+    reply.busy = BusyKind::paused_for_input;
+  else
+    reply.busy = BusyKind::other;
+}
+
+// Cap:NAME:0|1; false when it has no value.
+bool parse_capability(std::string_view t, PrinterReply& reply) {
+  const std::string_view rest = t.substr(4);
+  const auto colon = rest.rfind(':');
+  if (colon == std::string_view::npos || colon == 0) return false;
+  reply.kind = ReplyKind::capability;
+  reply.capability = std::string(rest.substr(0, colon));
+  reply.capability_enabled = trim(rest.substr(colon + 1)) == "1";
+  return true;
+}
+
+}  // namespace
+
 PrinterReply ReplyParser::parse(std::string_view line) {
   while (!line.empty() && (line.back() == '\n' || line.back() == '\r')) line.remove_suffix(1);
   PrinterReply reply;
   reply.raw = std::string(line);
   const std::string_view t = trim(line);
 
-  // ok, ok N12 P15 B3, ok T:...
   if (t == "ok" || (starts_with(t, "ok") && t.size() > 2 && is_space(t[2]))) {
-    reply.kind = ReplyKind::ok;
-    const std::string_view rest = trim(t.substr(2));
-    for (std::string_view token : split_ws(rest)) {
-      if (token.size() < 2) continue;
-      const char key = token[0];
-      if (key != 'N' && key != 'P' && key != 'B') continue;
-      const auto v = to_number<std::int64_t>(token.substr(1));
-      if (!v) continue;  // "B:60.0" is a temperature, not a buffer count
-      if (key == 'N') reply.ok_line = *v;
-      if (key == 'P') reply.planner_free = static_cast<int>(*v);
-      if (key == 'B') reply.buffer_free = static_cast<int>(*v);
-    }
-    if (rest.find("T:") != std::string_view::npos || rest.find("B:") != std::string_view::npos) {
-      reply.temperatures = parse_temperatures(rest);
-    }
-    return reply;
-  }
-
-  // Resend: 13 / Resend:13 / rs 13 / rs N13
-  if (starts_with_nocase(t, "resend") ||
-      (starts_with(t, "rs") && (t.size() == 2 || t[2] == ' ' || t[2] == ':'))) {
-    std::string_view rest = t.substr(starts_with_nocase(t, "resend") ? 6 : 2);
-    rest = trim(rest);
-    if (!rest.empty() && rest.front() == ':') rest = trim(rest.substr(1));
-    if (!rest.empty() && (rest.front() == 'N' || rest.front() == 'n')) {
-      rest.remove_prefix(1);
-      if (!rest.empty() && rest.front() == ':') rest.remove_prefix(1);
-    }
-    reply.kind = ReplyKind::resend;
-    reply.line = leading_int(rest);
-    reply.text = std::string(t);
-    return reply;
-  }
-
-  if (starts_with(t, "Error:") || starts_with(t, "error:")) {
-    reply.kind = ReplyKind::error;
-    const std::string_view text = trim(t.substr(6));
-    reply.text = std::string(text);
-    reply.error = classify_error(text);
-    if (const auto ll = text.find("Last Line:"); ll != std::string_view::npos)
-      reply.line = leading_int(text.substr(ll + 10));
-    if (const auto id = text.find("Heater_ID:"); id != std::string_view::npos)
-      reply.heater_id = std::string(trim(text.substr(id + 10)));
-    return reply;
-  }
-
-  if (starts_with(t, "//action:")) {
-    reply.kind = ReplyKind::action;
-    const std::string_view rest = trim(t.substr(9));
-    const auto space = rest.find(' ');
-    const std::string_view word = rest.substr(0, space);
-    reply.action = classify_action(word);
-    if (reply.action == ActionKind::other)
-      reply.action_arg = std::string(rest);
-    else if (space != std::string_view::npos)
-      reply.action_arg = std::string(trim(rest.substr(space)));
-    reply.text = std::string(rest);
-    return reply;
-  }
-
-  if (t == "start") {
+    parse_ok(t, reply);
+  } else if (starts_with_nocase(t, "resend") ||
+             (starts_with(t, "rs") && (t.size() == 2 || t[2] == ' ' || t[2] == ':'))) {
+    parse_resend(t, reply);
+  } else if (starts_with(t, "Error:") || starts_with(t, "error:")) {
+    parse_error(t, reply);
+  } else if (starts_with(t, "//action:")) {
+    parse_action(t, reply);
+  } else if (t == "start") {
     reply.kind = ReplyKind::start;
-    return reply;
-  }
-  if (t == "wait") {
+  } else if (t == "wait") {
     reply.kind = ReplyKind::wait;
-    return reply;
-  }
-
-  if (starts_with(t, "echo:")) {
-    const std::string_view text = trim(t.substr(5));
-    reply.text = std::string(text);
-    if (starts_with(text, "busy:")) {
-      reply.kind = ReplyKind::busy;
-      const std::string_view what = trim(text.substr(5));
-      if (what == "processing")
-        reply.busy = BusyKind::processing;
-      else if (what == "paused for user")
-        reply.busy = BusyKind::paused_for_user;
-      else if (what == "paused for input")
-        reply.busy = BusyKind::paused_for_input;
-      else
-        reply.busy = BusyKind::other;
-      return reply;
-    }
-    reply.kind = ReplyKind::echo;
-    return reply;
-  }
-
-  if (starts_with(t, "Cap:")) {
-    const std::string_view rest = t.substr(4);
-    const auto colon = rest.rfind(':');
-    if (colon != std::string_view::npos && colon > 0) {
-      reply.kind = ReplyKind::capability;
-      reply.capability = std::string(rest.substr(0, colon));
-      reply.capability_enabled = trim(rest.substr(colon + 1)) == "1";
-      return reply;
-    }
-  }
-
-  if (starts_with(t, "FIRMWARE_NAME:")) {
+  } else if (starts_with(t, "echo:")) {
+    parse_echo(t, reply);
+  } else if (starts_with(t, "Cap:") && parse_capability(t, reply)) {
+    // Cap:NAME:1 (one without a value reads on as anything else)
+  } else if (starts_with(t, "FIRMWARE_NAME:")) {
     reply.kind = ReplyKind::firmware_info;
     reply.firmware = parse_firmware_fields(t);
-    return reply;
-  }
-
-  if (auto temps = parse_temperatures(t)) {
+  } else if (auto temps = parse_temperatures(t)) {
     reply.kind = ReplyKind::temperature;
     reply.temperatures = std::move(temps);
-    return reply;
-  }
-
-  if (auto pos = parse_position(t)) {
+  } else if (auto pos = parse_position(t)) {
     reply.kind = ReplyKind::position;
     reply.position = pos;
-    return reply;
+  } else {
+    reply.kind = ReplyKind::unknown;
+    reply.text = std::string(t);
   }
-
-  reply.kind = ReplyKind::unknown;
-  reply.text = std::string(t);
   return reply;
 }
 

@@ -78,6 +78,11 @@ class SimFirmware {
   void read_serial(double now_s);
   void poll_serial(double now_s);  // read_serial once per main loop (serial_poll_s)
   void handle_line(std::string line, double now_s);
+  void maybe_corrupt(std::string& command, double now_s);
+  std::optional<std::int64_t> check_numbered(const std::string& command, double now_s);
+  bool line_faults(std::int64_t gcode_n, const std::string& command, double now_s,
+                   bool& stall_after);
+  static Command command_of(const std::string& command);
   void line_error(const char* message, double now_s);
   void emergency_parse(char c, double now_s);
   void early_command(const std::string& command, double now_s);

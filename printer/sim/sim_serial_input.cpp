@@ -133,102 +133,92 @@ void SimFirmware::line_error(const char* message, double now_s) {
   (void)now_s;
 }
 
-void SimFirmware::handle_line(std::string line, double now_s) {
-  ++stats_.lines_received;
-  std::string command = line.substr(std::min(line.find_first_not_of(' '), line.size()));
-  if (command.empty()) return;
-
-  if (halted_) {  // a killed Marlin answers nothing; we repeat the error so a host notices
-    print(kErrKilled);
-    return;
+// Fault injection: one byte of the command part flipped (never the N word, '*' or the
+// checksum), so the checksum must fail: XOR changes whenever one byte does.
+void SimFirmware::maybe_corrupt(std::string& command, double now_s) {
+  const auto star = command.rfind('*');
+  if (opt_.corrupt_rate > 0 && star != std::string::npos && uniform() < opt_.corrupt_rate) {
+    const auto space = command.find(' ');
+    if (space != std::string::npos && space + 1 < star) {
+      const std::size_t begin = space + 1;
+      const std::size_t index = begin + static_cast<std::size_t>(rng_() % (star - begin));
+      static constexpr std::string_view kLetters = "ABCDFHJKLQRUVWZ";  // no M, N, E, G, digits
+      char replacement = kLetters[rng_() % kLetters.size()];
+      if (replacement == command[index]) replacement = replacement == 'Q' ? 'K' : 'Q';
+      command[index] = replacement;
+      ++stats_.corrupted_lines;
+      std::optional<std::int64_t> n = std::strtoll(command.c_str() + 1, nullptr, 10);
+      event("corrupted", n, 0, now_s);
+    }
   }
+}
 
-  bool stall_after = false;
-  if (command.front() == 'N') {
-    const auto star = command.rfind('*');
-    if (opt_.corrupt_rate > 0 && star != std::string::npos && uniform() < opt_.corrupt_rate) {
-      // Flip one byte of the command part (never the N word, '*' or the checksum), so the
-      // checksum must fail: XOR changes whenever one byte does.
-      const auto space = command.find(' ');
-      if (space != std::string::npos && space + 1 < star) {
-        const std::size_t begin = space + 1;
-        const std::size_t index = begin + static_cast<std::size_t>(rng_() % (star - begin));
-        static constexpr std::string_view kLetters = "ABCDFHJKLQRUVWZ";  // no M, N, E, G, digits
-        char replacement = kLetters[rng_() % kLetters.size()];
-        if (replacement == command[index]) replacement = replacement == 'Q' ? 'K' : 'Q';
-        command[index] = replacement;
-        ++stats_.corrupted_lines;
-        std::optional<std::int64_t> n = std::strtoll(command.c_str() + 1, nullptr, 10);
-        event("corrupted", n, 0, now_s);
-      }
-    }
-
-    // Marlin: M110 takes its number from its N parameter and skips the sequence check.
-    const bool m110 = command.find("M110") != std::string::npos;
-    std::size_t npos = 0;
-    if (m110) {
-      const auto n2 = command.find('N', 4);
-      if (n2 != std::string::npos) npos = n2;
-    }
-    const std::int64_t gcode_n = std::strtoll(command.c_str() + npos + 1, nullptr, 10);
-    if (gcode_n != last_n_ + 1 && !m110) {
-      ++stats_.line_number_errors;
-      line_error(kErrLineNo, now_s);
-      return;
-    }
-    const auto apos = command.rfind('*');
-    if (apos != std::string::npos) {
-      const auto sum = LineProtocol::checksum(std::string_view(command).substr(0, apos));
-      if (std::strtol(command.c_str() + apos + 1, nullptr, 10) != sum) {
-        ++stats_.checksum_errors;
-        line_error(kErrChecksum, now_s);
-        return;
-      }
-    } else {
-      ++stats_.other_line_errors;
-      line_error(kErrNoChecksum, now_s);
-      return;
-    }
-    last_n_ = gcode_n;
-
-    // Faults keyed on a correctly received line number; each fires once.
-    if (opt_.reset_at_line && !reset_done_ && gcode_n == *opt_.reset_at_line) {
-      reset_done_ = true;
-      reset(now_s);
-      return;
-    }
-    if (opt_.disconnect_at_line && !disconnect_done_ && gcode_n == *opt_.disconnect_at_line) {
-      disconnect_done_ = true;
-      disconnect_ = true;
-      stats_.disconnected = true;
-      event("disconnect", gcode_n, 0, now_s);
-      return;
-    }
-    if (opt_.stall_at_line && !stall_done_ && gcode_n == *opt_.stall_at_line) {
-      stall_done_ = true;
-      stall_after = true;
-    }
-    if (opt_.stray_tail_at_line && !stray_done_ && gcode_n == *opt_.stray_tail_at_line) {
-      // What a flush that cut this line right after "N<n> " leaves: its command and checksum,
-      // unnumbered, ahead of the line itself (re-sent and accepted).
-      stray_done_ = true;
-      if (const auto space = command.find(' '); space != std::string::npos) {
-        event("stray_tail", gcode_n, 0, now_s);
-        handle_line(command.substr(space + 1), now_s);
-      }
+// Marlin's checks of a numbered line: the next number (M110 sets it) and the checksum. The
+// line's number, or nullopt when it was refused (the error and the Resend are sent).
+std::optional<std::int64_t> SimFirmware::check_numbered(const std::string& command, double now_s) {
+  // Marlin: M110 takes its number from its N parameter and skips the sequence check.
+  const bool m110 = command.find("M110") != std::string::npos;
+  std::size_t npos = 0;
+  if (m110) {
+    const auto n2 = command.find('N', 4);
+    if (n2 != std::string::npos) npos = n2;
+  }
+  const std::int64_t gcode_n = std::strtoll(command.c_str() + npos + 1, nullptr, 10);
+  if (gcode_n != last_n_ + 1 && !m110) {
+    ++stats_.line_number_errors;
+    line_error(kErrLineNo, now_s);
+    return std::nullopt;
+  }
+  const auto apos = command.rfind('*');
+  if (apos != std::string::npos) {
+    const auto sum = LineProtocol::checksum(std::string_view(command).substr(0, apos));
+    if (std::strtol(command.c_str() + apos + 1, nullptr, 10) != sum) {
+      ++stats_.checksum_errors;
+      line_error(kErrChecksum, now_s);
+      return std::nullopt;
     }
   } else {
-    if (opt_.refuse_unnumbered_checksum && command.find('*') != std::string::npos) {
-      ++stats_.other_line_errors;  // Marlin 1.x: a checksum needs a line number
-      line_error(kErrNoLineNumber, now_s);
-      return;
-    }
-    ++stats_.unnumbered_lines;
+    ++stats_.other_line_errors;
+    line_error(kErrNoChecksum, now_s);
+    return std::nullopt;
   }
+  return gcode_n;
+}
 
-  if (!opt_.emergency_parser) early_command(command, now_s);
-  if (halted_) return;
+// Faults keyed on a correctly received line number; each fires once. False when the line
+// ends there (the printer reset or the link dropped).
+bool SimFirmware::line_faults(std::int64_t gcode_n, const std::string& command, double now_s,
+                              bool& stall_after) {
+  if (opt_.reset_at_line && !reset_done_ && gcode_n == *opt_.reset_at_line) {
+    reset_done_ = true;
+    reset(now_s);
+    return false;
+  }
+  if (opt_.disconnect_at_line && !disconnect_done_ && gcode_n == *opt_.disconnect_at_line) {
+    disconnect_done_ = true;
+    disconnect_ = true;
+    stats_.disconnected = true;
+    event("disconnect", gcode_n, 0, now_s);
+    return false;
+  }
+  if (opt_.stall_at_line && !stall_done_ && gcode_n == *opt_.stall_at_line) {
+    stall_done_ = true;
+    stall_after = true;
+  }
+  if (opt_.stray_tail_at_line && !stray_done_ && gcode_n == *opt_.stray_tail_at_line) {
+    // What a flush that cut this line right after "N<n> " leaves: its command and checksum,
+    // unnumbered, ahead of the line itself (re-sent and accepted).
+    stray_done_ = true;
+    if (const auto space = command.find(' '); space != std::string::npos) {
+      event("stray_tail", gcode_n, 0, now_s);
+      handle_line(command.substr(space + 1), now_s);
+    }
+  }
+  return true;
+}
 
+// The command as the queue holds it: number, text, letter and code.
+SimFirmware::Command SimFirmware::command_of(const std::string& command) {
   Command c;
   c.buffer = command;
   const UnframedLine unframed = LineProtocol::unframe(command);
@@ -250,7 +240,38 @@ void SimFirmware::handle_line(std::string line, double now_s) {
       c.code = std::atoi(c.cmd.c_str() + 1);
     }
   }
-  queue_.push_back(std::move(c));
+  return c;
+}
+
+void SimFirmware::handle_line(std::string line, double now_s) {
+  ++stats_.lines_received;
+  std::string command = line.substr(std::min(line.find_first_not_of(' '), line.size()));
+  if (command.empty()) return;
+
+  if (halted_) {  // a killed Marlin answers nothing; we repeat the error so a host notices
+    print(kErrKilled);
+    return;
+  }
+
+  bool stall_after = false;
+  if (command.front() == 'N') {
+    maybe_corrupt(command, now_s);
+    const auto gcode_n = check_numbered(command, now_s);
+    if (!gcode_n) return;
+    last_n_ = *gcode_n;
+    if (!line_faults(*gcode_n, command, now_s, stall_after)) return;
+  } else {
+    if (opt_.refuse_unnumbered_checksum && command.find('*') != std::string::npos) {
+      ++stats_.other_line_errors;  // Marlin 1.x: a checksum needs a line number
+      line_error(kErrNoLineNumber, now_s);
+      return;
+    }
+    ++stats_.unnumbered_lines;
+  }
+
+  if (!opt_.emergency_parser) early_command(command, now_s);
+  if (halted_) return;
+  queue_.push_back(command_of(command));
 
   if (stall_after) {
     stall_until_s_ = now_s + opt_.stall_s;

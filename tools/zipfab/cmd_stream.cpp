@@ -175,8 +175,8 @@ Answer ask(const std::string& question) {
   }
 }
 
-int run_stream(const StreamOptions& options) {
-  const auto settings = load_settings(options);
+printer::StreamerOptions streamer_options_of(const StreamOptions& options,
+                                             const profiles::Settings& settings) {
   auto streamer_options = printer::StreamerOptions::from_settings(settings);
   if (options.window == "ping-pong") {
     streamer_options.window = printer::WindowMode::ping_pong;
@@ -190,6 +190,85 @@ int run_stream(const StreamOptions& options) {
     streamer_options.probe_timeout_s = options.reply_timeout_s;
   }
   streamer_options.resume_when_responding = options.yes;
+  return streamer_options;
+}
+
+// Asks the operator what a pause needs (or answers it for --yes where that is safe) and
+// resumes or cancels; true when it cancelled.
+bool answer_pause(const printer::PauseEvent& pause, printer::Streamer& streamer, bool yes) {
+  if (pause.reason == printer::PauseReason::not_responding) {
+    std::cerr << "zipfab: " << pause.message << "\n";
+    if (!yes && ask("Resume when the printer answers?") == Answer::cancel) {
+      streamer.cancel();
+      return true;
+    }
+    if (!yes) streamer.resume();
+    return false;
+  }
+  if (pause.reason == printer::PauseReason::stray_command && yes) {
+    // The part may be spoilt: a person decides (stray_command=warn only warns).
+    std::cerr << "zipfab: " << pause.message << "; not resuming without the operator "
+              << "(--yes does not answer this; --set stray_command=warn only warns)\n";
+    streamer.cancel();
+    return true;
+  }
+  if (pause.attention) {
+    // Never a blind resume: --yes does not answer this one.
+    const bool rehome = pause.attention->position_lost;
+    std::cerr << "zipfab: needs attention: " << pause.attention->message << "\n";
+    if (yes) {
+      std::cerr << "zipfab: not resuming without the operator (--yes does not answer this)\n";
+    } else if (ask(rehome ? "Home X and Y, return to park, reheat and resume?"
+                          : "Reheat the bed and the hotend and resume?") == Answer::yes) {
+      streamer.resume(rehome ? printer::ResumeMode::rehome : printer::ResumeMode::reheat);
+      return false;
+    }
+    streamer.cancel();
+    return true;
+  }
+  std::cerr << fmt::format(
+      "zipfab: paused at layer {} (Z {:.3f}), nozzle parked; recorded X {:.3f} Y {:.3f} Z "
+      "{:.3f} E {:.5f}\n  {}\n",
+      pause.layer, pause.recorded.z, pause.recorded.x, pause.recorded.y, pause.recorded.z,
+      pause.recorded.e, pause.message);
+  std::string question = pause.reason == printer::PauseReason::mesh ? "Mesh placed and taut?"
+                         : pause.reason == printer::PauseReason::stray_command
+                             ? "The part looks right: resume printing?"
+                             : "Resume printing?";
+  if (yes) {
+    std::cerr << question << " yes (--yes)\n";
+  } else if (ask(question) != Answer::yes) {
+    streamer.cancel();
+    return true;
+  }
+  streamer.resume();
+  return false;
+}
+
+void print_summary(const printer::PrintJobState& job, const printer::Streamer& streamer,
+                   const printer::Link& link, double elapsed) {
+  std::cerr << fmt::format(
+      "zipfab: {}: {}\n  {} of {} commands acknowledged, {} lines sent ({} re-sent, {} resend "
+      "requests, {} probes), {} bytes written in {:.2f} s ({} window at the end, {} of the lines "
+      "sent in credit, {} window changes)\n  {} stray acknowledgements ({} ran a command)\n",
+      printer::to_string(job.state), job.message, job.commands_acked, job.commands_total,
+      job.lines_sent, job.lines_resent, job.resend_requests, job.timeouts, link.bytes_written(),
+      elapsed, streamer.credit_window() ? "credit" : "ping-pong", job.lines_sent_credit,
+      job.window_switches, job.stray_acks, job.stray_commands);
+  if (job.planner_move_oks > 0)
+    std::cerr << fmt::format(
+        "  planner: {:.1f} s with at most one move planned ({} of {} moves' oks, ADVANCED_OK)\n",
+        job.planner_starved_s, job.planner_starved_oks, job.planner_move_oks);
+  if (job.arcs_as_lines > 0)
+    std::cerr << fmt::format(
+        "  arcs: the printer reports Cap:ARCS:0, so {} G2/G3 were sent as the G1 segments Marlin "
+        "would cut them into\n",
+        job.arcs_as_lines);
+}
+
+int run_stream(const StreamOptions& options) {
+  const auto settings = load_settings(options);
+  const auto streamer_options = streamer_options_of(options, settings);
 
   // Bad input is found before the port is opened.
   printer::LineProtocol protocol(streamer_options.max_line_bytes);
@@ -246,61 +325,8 @@ int run_stream(const StreamOptions& options) {
       std::cerr << "zipfab: " << event->message << "\n";
     }
     if (event && event->pause && !cancelled) {
-      const auto& pause = *event->pause;
       progress.clear();
-      if (pause.reason == printer::PauseReason::not_responding) {
-        std::cerr << "zipfab: " << pause.message << "\n";
-        if (!options.yes && ask("Resume when the printer answers?") == Answer::cancel) {
-          streamer.cancel();
-          cancelled = true;
-        } else if (!options.yes) {
-          streamer.resume();
-        }
-        continue;
-      }
-      if (pause.reason == printer::PauseReason::stray_command && options.yes) {
-        // The part may be spoilt: a person decides (stray_command=warn only warns).
-        std::cerr << "zipfab: " << pause.message << "; not resuming without the operator "
-                  << "(--yes does not answer this; --set stray_command=warn only warns)\n";
-        streamer.cancel();
-        cancelled = true;
-        continue;
-      }
-      if (pause.attention) {
-        // Never a blind resume: --yes does not answer this one.
-        const bool rehome = pause.attention->position_lost;
-        std::cerr << "zipfab: needs attention: " << pause.attention->message << "\n";
-        if (options.yes) {
-          std::cerr << "zipfab: not resuming without the operator (--yes does not answer this)\n";
-          streamer.cancel();
-          cancelled = true;
-        } else if (ask(rehome ? "Home X and Y, return to park, reheat and resume?"
-                              : "Reheat the bed and the hotend and resume?") == Answer::yes) {
-          streamer.resume(rehome ? printer::ResumeMode::rehome : printer::ResumeMode::reheat);
-        } else {
-          streamer.cancel();
-          cancelled = true;
-        }
-        continue;
-      }
-      std::cerr << fmt::format(
-          "zipfab: paused at layer {} (Z {:.3f}), nozzle parked; recorded X {:.3f} Y {:.3f} Z "
-          "{:.3f} E {:.5f}\n  {}\n",
-          pause.layer, pause.recorded.z, pause.recorded.x, pause.recorded.y, pause.recorded.z,
-          pause.recorded.e, pause.message);
-      std::string question = pause.reason == printer::PauseReason::mesh ? "Mesh placed and taut?"
-                             : pause.reason == printer::PauseReason::stray_command
-                                 ? "The part looks right: resume printing?"
-                                 : "Resume printing?";
-      if (options.yes) {
-        std::cerr << question << " yes (--yes)\n";
-        streamer.resume();
-      } else if (ask(question) == Answer::yes) {
-        streamer.resume();
-      } else {
-        streamer.cancel();
-        cancelled = true;
-      }
+      cancelled = answer_pause(*event->pause, streamer, options.yes);
       continue;
     }
     progress.show(job, streamer.temperatures(), printing_s);
@@ -315,25 +341,8 @@ int run_stream(const StreamOptions& options) {
     return exit_failure;
   }
   const auto& job = *result;
-  double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  std::cerr << fmt::format(
-      "zipfab: {}: {}\n  {} of {} commands acknowledged, {} lines sent ({} re-sent, {} resend "
-      "requests, {} probes), {} bytes written in {:.2f} s ({} window at the end, {} of the lines "
-      "sent in credit, {} window changes)\n  {} stray acknowledgements ({} ran a command)\n",
-      printer::to_string(job.state), job.message, job.commands_acked, job.commands_total,
-      job.lines_sent, job.lines_resent, job.resend_requests, job.timeouts, link->bytes_written(),
-      elapsed, streamer.credit_window() ? "credit" : "ping-pong", job.lines_sent_credit,
-      job.window_switches, job.stray_acks, job.stray_commands);
-  if (job.planner_move_oks > 0)
-    std::cerr << fmt::format(
-        "  planner: {:.1f} s with at most one move planned ({} of {} moves' oks, ADVANCED_OK)\n",
-        job.planner_starved_s, job.planner_starved_oks, job.planner_move_oks);
-  if (job.arcs_as_lines > 0)
-    std::cerr << fmt::format(
-        "  arcs: the printer reports Cap:ARCS:0, so {} G2/G3 were sent as the G1 segments Marlin "
-        "would cut them into\n",
-        job.arcs_as_lines);
+  print_summary(job, streamer, *link,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   return job.state == printer::JobState::done ? exit_ok : exit_failure;
 }
 

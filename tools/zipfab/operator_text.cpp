@@ -336,48 +336,71 @@ std::vector<std::string> artifact_lines(const Json& job) {
   return lines;
 }
 
+namespace {
+
+std::string submitted_words(const Json& event) {
+  const Json& options = member(event, "options");
+  std::string mesh = text(options, "mesh");
+  std::string material = text(options, "material");
+  return join({fmt::format("{} {} on {} by {}", text(event, "kind"), text(event, "input"),
+                           text(event, "printer"), user_text(member(event, "user"))),
+               mesh.empty() ? "" : "mesh " + mesh, material.empty() ? "" : "material " + material},
+              ", ");
+}
+
+std::string prepared_words(const Json& event) {
+  std::vector<std::string> parts;
+  const Json& plates = member(event, "plates");
+  if (plates.is_array() && plates.empty()) parts.push_back("nothing to print");
+  if (plates.is_array()) {
+    for (const auto& plate : plates) {
+      std::string mesh_part;
+      if (member(plate, "mesh_pause_after_layer").is_number()) {
+        mesh_part = fmt::format(", mesh after layer {}", integer(plate, "mesh_pause_after_layer"));
+      }
+      parts.push_back(fmt::format("plate {}: {} layers{}, {}, {:.1f} g", integer(plate, "number"),
+                                  integer(plate, "layers"), mesh_part,
+                                  duration_text(number(plate, "estimated_time_s")),
+                                  number(plate, "filament_g")));
+    }
+  }
+  const Json& artifacts = member(event, "artifacts");
+  if (artifacts.is_array() && !artifacts.empty()) {
+    std::vector<std::string> files;
+    for (const auto& artifact : artifacts)
+      files.push_back(fmt::format("{} ({})", text(artifact, "file"), text(artifact, "role")));
+    parts.push_back(fmt::format("{} artifact{}: {}", artifacts.size(),
+                                artifacts.size() == 1 ? "" : "s", join(files, ", ")));
+  }
+  // A mesh job's repair: "repaired: welded 8 vertices, ...".
+  if (std::string repair = text(member(event, "mesh_repair"), "summary"); !repair.empty())
+    parts.push_back(repair);
+  return join(parts, "; ");
+}
+
+std::string paused_words(const Json& event) {
+  const Json& position = member(event, "position");
+  long long layer = integer(event, "layer", -1);
+  std::string out = layer >= 0 ? fmt::format("{} at layer {}, Z {}", text(event, "reason"), layer,
+                                             fixed3(number(event, "z")))
+                               : fmt::format("{} before the first layer", text(event, "reason"));
+  if (position.is_object()) {
+    out +=
+        fmt::format(" (X {} Y {})", fixed3(number(position, "x")), fixed3(number(position, "y")));
+  }
+  std::string message = text(event, "message");
+  if (text(event, "reason") != "mesh" && !message.empty()) out += ": " + message;
+  if (std::string attention = text(event, "attention"); !attention.empty())
+    out += "; needs attention: " + attention;
+  return out;
+}
+
+}  // namespace
+
 std::string event_words(const Json& event) {
   std::string type = text(event, "event");
-  if (type == "submitted") {
-    const Json& options = member(event, "options");
-    std::string mesh = text(options, "mesh");
-    std::string material = text(options, "material");
-    return join(
-        {fmt::format("{} {} on {} by {}", text(event, "kind"), text(event, "input"),
-                     text(event, "printer"), user_text(member(event, "user"))),
-         mesh.empty() ? "" : "mesh " + mesh, material.empty() ? "" : "material " + material},
-        ", ");
-  }
-  if (type == "prepared") {
-    std::vector<std::string> parts;
-    const Json& plates = member(event, "plates");
-    if (plates.is_array() && plates.empty()) parts.push_back("nothing to print");
-    if (plates.is_array()) {
-      for (const auto& plate : plates) {
-        std::string mesh_part;
-        if (member(plate, "mesh_pause_after_layer").is_number()) {
-          mesh_part =
-              fmt::format(", mesh after layer {}", integer(plate, "mesh_pause_after_layer"));
-        }
-        parts.push_back(fmt::format("plate {}: {} layers{}, {}, {:.1f} g", integer(plate, "number"),
-                                    integer(plate, "layers"), mesh_part,
-                                    duration_text(number(plate, "estimated_time_s")),
-                                    number(plate, "filament_g")));
-      }
-    }
-    const Json& artifacts = member(event, "artifacts");
-    if (artifacts.is_array() && !artifacts.empty()) {
-      std::vector<std::string> files;
-      for (const auto& artifact : artifacts)
-        files.push_back(fmt::format("{} ({})", text(artifact, "file"), text(artifact, "role")));
-      parts.push_back(fmt::format("{} artifact{}: {}", artifacts.size(),
-                                  artifacts.size() == 1 ? "" : "s", join(files, ", ")));
-    }
-    // A mesh job's repair: "repaired: welded 8 vertices, ...".
-    if (std::string repair = text(member(event, "mesh_repair"), "summary"); !repair.empty())
-      parts.push_back(repair);
-    return join(parts, "; ");
-  }
+  if (type == "submitted") return submitted_words(event);
+  if (type == "prepared") return prepared_words(event);
   if (type == "awaiting-bed-clear") {
     return fmt::format("clear the bed for plate {}", integer(event, "plate"));
   }
@@ -393,22 +416,7 @@ std::string event_words(const Json& event) {
     return fmt::format("plate {} layer {}/{}", integer(event, "plate"), integer(event, "layer"),
                        integer(event, "layers"));
   }
-  if (type == "paused") {
-    const Json& position = member(event, "position");
-    long long layer = integer(event, "layer", -1);
-    std::string out = layer >= 0 ? fmt::format("{} at layer {}, Z {}", text(event, "reason"), layer,
-                                               fixed3(number(event, "z")))
-                                 : fmt::format("{} before the first layer", text(event, "reason"));
-    if (position.is_object()) {
-      out +=
-          fmt::format(" (X {} Y {})", fixed3(number(position, "x")), fixed3(number(position, "y")));
-    }
-    std::string message = text(event, "message");
-    if (text(event, "reason") != "mesh" && !message.empty()) out += ": " + message;
-    if (std::string attention = text(event, "attention"); !attention.empty())
-      out += "; needs attention: " + attention;
-    return out;
-  }
+  if (type == "paused") return paused_words(event);
   if (type == "window") {
     return fmt::format("plate {}: {} window ({})", integer(event, "plate"), text(event, "window"),
                        text(event, "reason"));
