@@ -2,6 +2,7 @@
 // writer).
 #pragma once
 
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,6 +46,16 @@ struct PausePoint {
 struct BoundingBox3 {
   double min_x = 0, min_y = 0, min_z = 0;
   double max_x = 0, max_y = 0, max_z = 0;
+
+  // Grows the box to hold the point.
+  void include(double x, double y, double z) {
+    min_x = std::min(min_x, x);
+    min_y = std::min(min_y, y);
+    min_z = std::min(min_z, z);
+    max_x = std::max(max_x, x);
+    max_y = std::max(max_y, y);
+    max_z = std::max(max_z, z);
+  }
 };
 
 struct LayerStack {

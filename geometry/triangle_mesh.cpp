@@ -32,12 +32,7 @@ BoundingBox3 TriangleMesh::bounding_box() const {
   for (const auto& tri : triangles_) {
     for (auto index : tri) {
       const Vec3& v = vertices_[index];
-      box.min_x = std::min(box.min_x, v.x);
-      box.min_y = std::min(box.min_y, v.y);
-      box.min_z = std::min(box.min_z, v.z);
-      box.max_x = std::max(box.max_x, v.x);
-      box.max_y = std::max(box.max_y, v.y);
-      box.max_z = std::max(box.max_z, v.z);
+      box.include(v.x, v.y, v.z);
     }
   }
   return box;

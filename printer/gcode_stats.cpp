@@ -99,12 +99,7 @@ void add_extrusion(GcodeStats& stats, LayerStats& layer, const GcodeMove& move) 
       stats.has_extrusion = true;
       box = {p.x, p.y, p.z, p.x, p.y, p.z};
     }
-    box.min_x = std::min(box.min_x, p.x);
-    box.min_y = std::min(box.min_y, p.y);
-    box.min_z = std::min(box.min_z, p.z);
-    box.max_x = std::max(box.max_x, p.x);
-    box.max_y = std::max(box.max_y, p.y);
-    box.max_z = std::max(box.max_z, p.z);
+    box.include(p.x, p.y, p.z);
   }
 }
 

@@ -492,12 +492,7 @@ class GcodeWriteSession {
       box = {x, y, z, x, y, z};
       return;
     }
-    box.min_x = std::min(box.min_x, x);
-    box.min_y = std::min(box.min_y, y);
-    box.min_z = std::min(box.min_z, z);
-    box.max_x = std::max(box.max_x, x);
-    box.max_y = std::max(box.max_y, y);
-    box.max_z = std::max(box.max_z, z);
+    box.include(x, y, z);
   }
 
   // --- pause and end ---
