@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -65,7 +66,10 @@ AtomicOutput::Entry& AtomicOutput::add(const std::string& name) {
     throw std::runtime_error(entry->final_path.string() +
                              " exists and is not a regular file; not replacing it");
   if (temp_dir_.empty()) {
-    const fs::path temp = directory_ / fmt::format(".zipfab-tmp-{}", static_cast<long>(::getpid()));
+    // Per process and per writer: two writers into one directory never share a temporary.
+    static std::atomic<unsigned> writers{0};
+    const fs::path temp =
+        directory_ / fmt::format(".zipfab-tmp-{}-{}", static_cast<long>(::getpid()), ++writers);
     std::error_code error;
     fs::remove_all(temp, error);  // left by a killed process of the same number
     if (!fs::create_directory(temp, error))

@@ -13,7 +13,7 @@
 namespace zipfab {
 
 // Each file is written under its own name into a hidden directory inside the output directory
-// (`.zipfab-tmp-PID/NAME`: the same file system, and a writer that records a file's name sees
+// (`.zipfab-tmp-PID-N/NAME`: the same file system, and a writer that records a file's name sees
 // the final one), by stream (open) or by path for writers that take one (path). commit()
 // flushes them to disk, renames them into place and syncs the directory. Destroyed without
 // commit(), it removes the temporaries (and the directory, if it created it and left it empty), so

@@ -94,6 +94,20 @@ TEST(AtomicOutput, ReplacesAnEarlierRunAndRemovesWhatItSupersedes) {
   EXPECT_EQ(entries_in(dir), 2U);
 }
 
+TEST(AtomicOutput, TwoWritersIntoOneDirectoryKeepTheirOwnFiles) {
+  auto dir = fresh("two");
+  AtomicOutput first(dir);
+  AtomicOutput second(dir);
+  first.write_text("a.json", "first");
+  second.write_text("b.json", "second");
+  EXPECT_NE(first.path("a.json").parent_path(), second.path("b.json").parent_path());
+  second.commit();
+  first.commit();
+  EXPECT_EQ(text_of(dir / "a.json"), "first");
+  EXPECT_EQ(text_of(dir / "b.json"), "second");
+  EXPECT_EQ(entries_in(dir), 2U);
+}
+
 TEST(AtomicOutput, RefusesNamesOutsideTheDirectory) {
   auto dir = fresh("names");
   AtomicOutput out(dir);
