@@ -53,24 +53,30 @@ StreamerOptions StreamerOptions::from_settings(const profiles::Settings& setting
   return options;
 }
 
+namespace {
+
+// The resend history always outlasts the largest window: four times the queue, and some.
+StreamerOptions with_history_floor(StreamerOptions options) {
+  options.history_lines = std::max<std::size_t>(
+      options.history_lines, 4 * static_cast<std::size_t>(options.command_buffer_lines) + 16);
+  return options;
+}
+
+}  // namespace
+
 Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptions options,
                    StreamerObserver* observer)
     : link_(link),
       settings_(settings),
-      options_(options),
+      options_(with_history_floor(options)),
       observer_(observer),
       protocol_(options.max_line_bytes),
       host_pause_(settings),
       window_(options.window, options.credit_clean_lines),
-      lines_(SendWindow::Limits{
-          options.rx_buffer_bytes, options.command_buffer_lines,
-          std::max<std::size_t>(options.history_lines,
-                                4 * static_cast<std::size_t>(options.command_buffer_lines) + 16)}),
+      lines_(SendWindow::Limits{options_.rx_buffer_bytes, options_.command_buffer_lines,
+                                options_.history_lines}),
       idle_timeout_s_(settings.get(profiles::key::idle_timeout_s)),
-      idle_timeout_stops_motors_(settings.get(profiles::key::idle_timeout_stops_motors)) {
-  options_.history_lines = std::max<std::size_t>(
-      options_.history_lines, 4 * static_cast<std::size_t>(options_.command_buffer_lines) + 16);
-}
+      idle_timeout_stops_motors_(settings.get(profiles::key::idle_timeout_stops_motors)) {}
 
 Streamer::~Streamer() = default;
 
