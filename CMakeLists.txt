@@ -47,8 +47,28 @@ find_package(GTest REQUIRED)
 find_package(CGAL REQUIRED)                  # CGAL::CGAL, only in geometry/cgal/ (see there)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # Eigen3::Eigen; NO_MODULE: not CGAL's FindEigen3
 
-# Headers are included from the repository root: #include "geometry/slicer.hpp".
-include_directories(${CMAKE_SOURCE_DIR})
+# Headers are included from the repository root: #include "geometry/slicer.hpp". A library does
+# not see the whole root, though: each layer sees it through a view of its own,
+# build/layers/LAYER/, which links only its folder and those of the layers below it. An include
+# that points upward (geometry/ including daemon/) then fails to compile. tests/ and bench/ see
+# the root; tests/layering_check.py names an upward include by file and line, and also keeps
+# CGAL inside geometry/cgal/.
+set(ZIPFAB_LAYERS core profiles geometry printer output daemon tools)
+function(zipfab_layer_view target layer)
+  list(FIND ZIPFAB_LAYERS ${layer} rank)
+  if(rank LESS 0)
+    message(FATAL_ERROR "zipfab_layer_view(${target}): ${layer} is not one of ${ZIPFAB_LAYERS}")
+  endif()
+  set(view ${CMAKE_BINARY_DIR}/layers/${layer})
+  foreach(index RANGE ${rank})
+    list(GET ZIPFAB_LAYERS ${index} below)
+    if(NOT IS_SYMLINK ${view}/${below})
+      file(MAKE_DIRECTORY ${view})
+      file(CREATE_LINK ${CMAKE_SOURCE_DIR}/${below} ${view}/${below} SYMBOLIC)
+    endif()
+  endforeach()
+  target_include_directories(${target} PRIVATE ${view})
+endfunction()
 
 add_subdirectory(core)
 add_subdirectory(profiles)

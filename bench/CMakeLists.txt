@@ -1,4 +1,6 @@
-# Benchmarks: programs that print figures; run by hand, never part of ctest.
+# Benchmarks: programs that print figures; run by hand, never part of ctest. They see the whole
+# repository, as the tests do.
+include_directories(${CMAKE_SOURCE_DIR})
 file(GLOB ZIPFAB_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 foreach(source ${ZIPFAB_BENCH_SOURCES})
   get_filename_component(name ${source} NAME_WE)

@@ -3,4 +3,5 @@
 # of unknown names, the net that keeps a callback's exception out of an event loop, and the
 # one atomic writer of output files.
 add_library(zipfab_core STATIC atomic_output.cpp closest_name.cpp excerpt.cpp)
+zipfab_layer_view(zipfab_core core)
 target_link_libraries(zipfab_core PUBLIC fmt::fmt spdlog::spdlog)

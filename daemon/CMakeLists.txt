@@ -2,14 +2,17 @@
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 file(GLOB ZIPFAB_DAEMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(zipfab_daemon STATIC ${ZIPFAB_DAEMON_SOURCES})
+zipfab_layer_view(zipfab_daemon daemon)
 target_link_libraries(zipfab_daemon PUBLIC zipfab_output zipfab_printer zipfab_geometry zipfab_profiles
                                      nlohmann_json::nlohmann_json yaml-cpp spdlog::spdlog
                                      Boost::boost PkgConfig::SYSTEMD)
 
 # zipfabd's command line as a library: its main calls it, and so does zipfabd-test-kinds.
 add_library(zipfabd_program STATIC main/zipfabd_program.cpp)
+zipfab_layer_view(zipfabd_program daemon)
 target_link_libraries(zipfabd_program PUBLIC zipfab_daemon CLI11::CLI11)
 add_executable(zipfabd main/zipfabd_main.cpp)
+zipfab_layer_view(zipfabd daemon)
 target_link_libraries(zipfabd PRIVATE zipfabd_program)
 install(TARGETS zipfabd RUNTIME DESTINATION bin)
 

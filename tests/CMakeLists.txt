@@ -1,5 +1,9 @@
 include(GoogleTest)
 
+# Tests see the whole repository (a test of one layer may drive it from above); the libraries
+# see theirs through their layer views (the top CMakeLists.txt).
+include_directories(${CMAKE_SOURCE_DIR})
+
 # One test program per library; the *.cpp files of each folder (and its kind folders) are its
 # tests.
 function(zipfab_test_program name dir)
@@ -29,6 +33,16 @@ add_dependencies(zipfab_daemon_e2e_tests zipfabd zipfab zipfab-sim)
 # geometry/cgal/), checked on every source file's includes.
 add_test(NAME Layering.IncludesPointOnlyDownwards
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.py ${CMAKE_SOURCE_DIR})
+# The build enforces it: a file compiled through geometry's view finds core/ and not daemon/.
+set(geometry_view -I${CMAKE_BINARY_DIR}/layers/geometry -std=c++20 -fsyntax-only)
+add_test(NAME Layering.GeometryViewSeesTheLayersBelow
+         COMMAND ${CMAKE_CXX_COMPILER} ${geometry_view}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/geometry_includes_core.cpp)
+add_test(NAME Layering.GeometryViewRefusesAnUpwardInclude
+         COMMAND ${CMAKE_CXX_COMPILER} ${geometry_view}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/layering/geometry_includes_daemon.cpp)
+set_tests_properties(Layering.GeometryViewRefusesAnUpwardInclude PROPERTIES
+                     PASS_REGULAR_EXPRESSION "daemon/daemon\\.hpp.*(No such file|not found)")
 
 # The tests' design kinds (tests/kinds/, each a folder and a line in test_kinds.cpp) and the CLI
 # and daemon with them registered, zipfab-test-kinds and zipfabd-test-kinds: a kind that only the
