@@ -71,12 +71,10 @@ Streamer::Streamer(Link& link, const profiles::Settings& settings, StreamerOptio
       options_(with_history_floor(options)),
       observer_(observer),
       protocol_(options.max_line_bytes),
-      host_pause_(settings),
       window_(options.window, options.credit_clean_lines),
+      phases_(settings, options_.bed_tolerance_c),
       lines_(SendWindow::Limits{options_.rx_buffer_bytes, options_.command_buffer_lines,
-                                options_.history_lines}),
-      idle_timeout_s_(settings.get(profiles::key::idle_timeout_s)),
-      idle_timeout_stops_motors_(settings.get(profiles::key::idle_timeout_stops_motors)) {}
+                                options_.history_lines}) {}
 
 Streamer::~Streamer() = default;
 
@@ -92,11 +90,11 @@ const GcodeScan& Streamer::prepare(const std::filesystem::path& gcode, const Gco
   return scan_;
 }
 
-void Streamer::restore_pause(const ResumePoint& point) {
-  if (!path_) throw StreamError("Streamer::restore_pause without prepare()");
-  if (connected_ || source_) throw StreamError("Streamer::restore_pause after connect() or run()");
-  const PauseEvent& pause = point.pause;
-  const std::string file = path_->string();
+namespace {
+
+// What a journalled pause may be continued from: the file line it resumes after.
+std::uint64_t restorable_line(const PauseEvent& pause, const std::string& file,
+                              const GcodeScan& scan) {
   if (pause.reason != PauseReason::mesh && pause.reason != PauseReason::operator_request &&
       pause.reason != PauseReason::stray_command) {
     throw InputError(
@@ -108,20 +106,49 @@ void Streamer::restore_pause(const ResumePoint& point) {
   // before the marker was.
   const std::uint64_t resume_after =
       pause.marker_file_line ? pause.marker_file_line : pause.last_acked_file_line;
-  if (resume_after > scan_.file_lines) {
+  if (resume_after > scan.file_lines) {
     throw InputError(fmt::format("{}:{}: the pause's line is past the end of the file ({} lines)",
-                                 file, resume_after, scan_.file_lines));
+                                 file, resume_after, scan.file_lines));
   }
-  auto source = std::make_unique<GcodeSource>(*path_);
+  return resume_after;
+}
+
+// The file read up to a journalled pause and checked against the journal: the modes and heater
+// targets of every command before it, its last acknowledged command and the one after it.
+struct ReplayedFile {
+  std::unique_ptr<GcodeSource> source;
   MotionModes modes;
   TemperatureTracker temps;
   std::optional<SourceCommand> last_acked;
   std::optional<SourceCommand> next;
   std::uint64_t commands = 0;
+};
+
+void check_replay(const ReplayedFile& replay, const PauseEvent& pause, const std::string& file,
+                  bool marker_found) {
+  if (pause.marker_file_line && !marker_found) {
+    throw InputError(fmt::format(
+        "{}:{}: not an '@pause {}' line: the journal does not match the file", file,
+        pause.marker_file_line, pause.reason == PauseReason::mesh ? "mesh" : "operator"));
+  }
+  if (pause.last_acked_file_line &&
+      (!replay.last_acked || replay.last_acked->file_line != pause.last_acked_file_line)) {
+    throw InputError(
+        fmt::format("{}:{}: not a command line, but the pause recorded it as the "
+                    "last acknowledged one: the journal does not match the file",
+                    file, pause.last_acked_file_line));
+  }
+}
+
+ReplayedFile replay_to_pause(const std::filesystem::path& path, const PauseEvent& pause,
+                             std::uint64_t resume_after) {
+  const std::string file = path.string();
+  ReplayedFile replay;
+  replay.source = std::make_unique<GcodeSource>(path);
   bool marker_found = false;
-  while (auto command = source->next()) {
+  while (auto command = replay.source->next()) {
     if (command->file_line > resume_after) {
-      next = std::move(command);
+      replay.next = std::move(command);
       break;
     }
     if (command->kind == LineKind::host) {
@@ -137,53 +164,45 @@ void Streamer::restore_pause(const ResumePoint& point) {
           "command before the pause was not: the journal does not match the file",
           file, command->file_line, pause.last_acked_file_line));
     }
-    modes.note_command(command->text);
-    temps.note_command(command->text);
-    ++commands;
-    last_acked = std::move(command);
+    replay.modes.note_command(command->text);
+    replay.temps.note_command(command->text);
+    ++replay.commands;
+    replay.last_acked = std::move(command);
   }
-  if (pause.marker_file_line && !marker_found) {
-    throw InputError(fmt::format(
-        "{}:{}: not an '@pause {}' line: the journal does not match the file", file,
-        pause.marker_file_line, pause.reason == PauseReason::mesh ? "mesh" : "operator"));
-  }
-  if (pause.last_acked_file_line &&
-      (!last_acked || last_acked->file_line != pause.last_acked_file_line)) {
-    throw InputError(
-        fmt::format("{}:{}: not a command line, but the pause recorded it as the "
-                    "last acknowledged one: the journal does not match the file",
-                    file, pause.last_acked_file_line));
-  }
+  check_replay(replay, pause, file, marker_found);
+  return replay;
+}
 
-  pause_event_ = pause;
-  if (pause_event_.message.empty()) {
-    pause_event_.message =
-        HostPause::message_for(pause.reason, settings_.get(profiles::key::mesh_name));
-  }
-  pause_reason_ = pause.reason;
-  plan_ =
-      host_pause_.plan(pause.recorded, pause.reheat_c, pause.relative_xyz, pause_event_.message);
+}  // namespace
+
+void Streamer::restore_pause(const ResumePoint& point) {
+  if (!path_) throw StreamError("Streamer::restore_pause without prepare()");
+  if (connected_ || source_) throw StreamError("Streamer::restore_pause after connect() or run()");
+  const PauseEvent& pause = point.pause;
+  const auto resume_after = restorable_line(pause, path_->string(), scan_);
+  ReplayedFile replay = replay_to_pause(*path_, pause, resume_after);
+  const auto& plan = phases_.restore(pause, settings_.get(profiles::key::mesh_name));
   // The printer ran the park after the file's lines: the modes are where it left them.
-  for (const auto& command : plan_.park) {
-    modes.note_command(command);
-    temps.note_command(command);
+  for (const auto& command : plan.park) {
+    replay.modes.note_command(command);
+    replay.temps.note_command(command);
   }
-  modes_ = modes;
-  source_ = std::move(source);
-  lookahead_ = std::move(next);
+  modes_ = replay.modes;
+  source_ = std::move(replay.source);
+  lookahead_ = std::move(replay.next);
   source_done_ = !lookahead_;
-  restoring_ = true;
+  const auto& last_acked = replay.last_acked;
   std::lock_guard lock(mutex_);
-  temps_ = temps;
+  temps_ = replay.temps;
   job_.state = JobState::paused;
   job_.pause_reason = pause.reason;
-  job_.message = pause_event_.message;
+  job_.message = phases_.event().message;
   job_.last_acked_file_line = last_acked ? last_acked->file_line : 0;
   job_.last_acked_layer = last_acked ? last_acked->layer : -1;
   job_.last_acked_command = last_acked ? last_acked->text : std::string();
   job_.bytes_acked = last_acked ? last_acked->end_offset : 0;
   job_.current_layer = job_.last_acked_layer;
-  job_.commands_acked = point.commands_acked ? point.commands_acked : commands;
+  job_.commands_acked = point.commands_acked ? point.commands_acked : replay.commands;
 }
 
 void Streamer::resume(ResumeMode mode) {
@@ -219,14 +238,23 @@ TemperatureTracker Streamer::temperatures() const {
 
 void Streamer::connect() {
   // A restored pause stays paused for the observer while the link comes up.
-  if (!restoring_) set_state(JobState::connecting);
-  phase_ = Phase::connecting;
+  if (!phases_.restoring()) set_state(JobState::connecting);
+  phases_.begin_connect();
   firmware_announced_start_ = false;
   const auto deadline = Clock::now() + seconds(options_.connect_timeout_s);
-  auto remaining = [&] { return std::max(Clock::duration::zero(), deadline - Clock::now()); };
+  wait_for_boot(deadline);
+  reset_numbering(deadline);
+  last_heard_ = Clock::now();
+  ask_capabilities(deadline);
+  logger()->debug("connected to {} ({}), {} window", firmware_.name(), link_.description(),
+                  window_.credit() ? "credit" : "ping-pong");
+  if (!phases_.restoring()) set_state(JobState::idle);
+}
 
-  // 1. A freshly opened USB printer may be booting: wait for "start" and its banner, or for a
+void Streamer::wait_for_boot(Clock::time_point deadline) {
+  // A freshly opened USB printer may be booting: wait for "start" and its banner, or for a
   // quiet line (already running). Temperature auto-reports do not count as noise.
+  auto remaining = [&] { return std::max(Clock::duration::zero(), deadline - Clock::now()); };
   bool saw_start = false;
   auto quiet_since = Clock::now();
   while (true) {
@@ -243,12 +271,12 @@ void Streamer::connect() {
     if (reply.kind == ReplyKind::start) saw_start = firmware_announced_start_ = true;
     quiet_since = Clock::now();
   }
+}
 
-  // 2. M110 N0: numbering starts again at 1. Retried: the first bytes after a boot can be lost.
+void Streamer::reset_numbering(Clock::time_point deadline) {
+  // M110 N0: numbering starts again at 1. Retried: the first bytes after a boot can be lost.
   window_.numbering_reset();
-  bool numbered = false;
-  for (int attempt = 0; attempt < 5 && !numbered; ++attempt) {
-    if (remaining() == Clock::duration::zero()) break;
+  for (int attempt = 0; attempt < 5 && Clock::now() < deadline; ++attempt) {
     link_.write(protocol_.reset(0) + "\n");
     auto wait_until = std::min(deadline, Clock::now() + seconds(2.0));
     while (Clock::now() < wait_until) {
@@ -261,8 +289,7 @@ void Streamer::connect() {
           firmware_.advanced_ok = true;
           lines_.set_free_slots(*reply.buffer_free);
         }
-        numbered = true;
-        break;
+        return;
       }
       if (reply.kind == ReplyKind::start) firmware_announced_start_ = true;
       if (reply.kind == ReplyKind::start || reply.kind == ReplyKind::resend ||
@@ -274,13 +301,12 @@ void Streamer::connect() {
       }
     }
   }
-  if (!numbered) {
-    throw StreamError(link_.description() + ": the printer does not answer M110 N0 (wrong port " +
-                      "or baud rate? serial_baud is " + std::to_string(options_.baud) + ")");
-  }
-  last_heard_ = Clock::now();
+  throw StreamError(link_.description() + ": the printer does not answer M110 N0 (wrong port " +
+                    "or baud rate? serial_baud is " + std::to_string(options_.baud) + ")");
+}
 
-  // 3. M115, then auto-report where offered, through the normal machinery.
+void Streamer::ask_capabilities(Clock::time_point deadline) {
+  // M115, then auto-report where offered, through the normal machinery.
   connected_ = true;
   queue_.push_back("M115");
   while (!idle() && !is_final(job_.state)) {
@@ -301,19 +327,17 @@ void Streamer::connect() {
       loop_once();
     }
   }
-  logger()->debug("connected to {} ({}), {} window", firmware_.name(), link_.description(),
-                  window_.credit() ? "credit" : "ping-pong");
-  if (!restoring_) set_state(JobState::idle);
 }
 
 PrintJobState Streamer::run() {
   if (!path_) throw StreamError("Streamer::run without prepare()");
   if (!connected_) connect();
-  if (restoring_) {
-    begin_verify();  // the source is already positioned after the pause
+  if (phases_.restoring()) {
+    // The source is already positioned after the pause.
+    apply(phases_.begin_verify(firmware_announced_start_));
   } else {
     source_ = std::make_unique<GcodeSource>(*path_);
-    phase_ = Phase::streaming;
+    phases_.begin_streaming();
     set_state(JobState::printing);
   }
   while (!is_final(snapshot().state) && !want_detach_) loop_once();

@@ -16,11 +16,10 @@
 #include <vector>
 
 #include "printer/gcode_source.hpp"
-#include "printer/host_pause.hpp"
 #include "printer/host_pause_modes.hpp"
 #include "printer/line_protocol.hpp"
 #include "printer/link.hpp"
-#include "printer/pause_watch.hpp"
+#include "printer/pause_phases.hpp"
 #include "printer/planner_watch.hpp"
 #include "printer/print_job_state.hpp"
 #include "printer/printer_reply.hpp"
@@ -78,31 +77,6 @@ struct StreamerOptions {
 
   // The printer profile's buffer sizes, line limit and baud rate.
   static StreamerOptions from_settings(const profiles::Settings& settings);
-};
-
-// A pause that waits for the operator (mesh, manual, firmware not responding).
-struct PauseEvent {
-  PauseReason reason = PauseReason::none;
-  std::string message;
-  int layer = -1;       // from "@pause mesh layer=<n>"; else the last acknowledged layer
-  double marker_z = 0;  // from "z=<z>"
-  PauseState recorded;  // position recorded with M114 (mesh and operator pauses)
-  std::uint64_t last_acked_file_line = 0;
-  // What rebuilds the resume after a host restart (Streamer::restore_pause):
-  std::uint64_t marker_file_line = 0;  // the "@pause" line; 0 for a pause() (resume after the
-                                       // last acknowledged line: nothing was in flight)
-  double reheat_c = 0;                 // the hotend target the resume waits for (0: profile's)
-  bool relative_xyz = false;           // the print was in G91
-  std::vector<std::string> timers_disarmed;  // pause_disarm_gcode, as the park sent it
-  // Set when on_paused comes again for the same pause because the parked printer needs
-  // attention (PrintJobState::attention says the same).
-  std::optional<PauseAttention> attention;
-};
-
-// A resume that got past its checks: the resume sequence ran and the file continues.
-struct ResumeEvent {
-  ResumeMode mode = ResumeMode::normal;
-  std::vector<std::string> timers_restored;  // pause_restore_gcode, as the resume sent it
 };
 
 // A pause journalled by a host that was killed while the printer sat parked: restore_pause()
@@ -195,20 +169,13 @@ class Streamer {
   bool arcs_as_lines() const;
   using InFlight = SendWindow::Line;
   using HistoryEntry = SendWindow::Sent;
-  enum class Phase {
-    connecting,
-    verifying,  // restore_pause(): M114 must show the printer still parked
-    streaming,
-    recording,  // M400 + M114 before a pause
-    parking,
-    paused,
-    resume_check,  // (rehome,) M114: the head must be at the park position
-    resuming,
-    cancelling,  // waiting for lines in flight
-    cancel_sequence,
-  };
+  using Phase = PausePhases::Phase;
   using Clock = std::chrono::steady_clock;
 
+  // connect()'s steps: "start" or a quiet line, M110 N0, M115 (and M155).
+  void wait_for_boot(Clock::time_point deadline);
+  void reset_numbering(Clock::time_point deadline);
+  void ask_capabilities(Clock::time_point deadline);
   void loop_once();
   void pump();
   // The pump's steps; each is false when nothing more can go now.
@@ -224,6 +191,9 @@ class Streamer {
   void write_line(const std::string& framed, InFlight entry);
   void send_probe();
   void handle_line(const std::string& line);
+  // A reply after silence: the stall ends (or waits for the operator's resume).
+  void answered_again();
+  void dispatch_reply(const PrinterReply& reply);  // by kind: ok, resend, error, busy, ...
   void handle_ok(const PrinterReply& reply);
   void poll_temperatures(Clock::time_point now);
   void watch_planner(std::int64_t ok_line, int planner_free);
@@ -248,16 +218,11 @@ class Streamer {
   void ack_front();
   void ack_through_number(std::int64_t n);
   void begin_pause(PauseReason reason, int layer, double marker_z, std::uint64_t marker_file_line);
-  void begin_verify();
-  void verify_parked();
-  // True once M114 has answered; else asks again, or fails the job after the third request.
-  bool position_known();
-  void begin_resume(ResumeMode mode);
-  void check_resume();
   void watch_pause(std::chrono::steady_clock::time_point now);
-  void notify_attention();
   void begin_cancel();
-  void enter_paused();
+  // Does what a step of the pause phases asks: sends, sets the state, reports, ends the job.
+  void apply(PhaseStep step);
+  PrinterFacts printer_facts() const;
   void stall(const std::string& why);
   bool idle() const;
   void finish(JobState state, const std::string& message);
@@ -271,7 +236,6 @@ class Streamer {
   StreamerOptions options_;
   StreamerObserver* observer_;
   LineProtocol protocol_;
-  HostPause host_pause_;
   MotionModes modes_;
 
   mutable std::mutex mutex_;  // guards job_ and temps_ for snapshot()
@@ -281,11 +245,10 @@ class Streamer {
   FirmwareInfo firmware_;
   bool connected_ = false;
   bool firmware_announced_start_ = false;
-  bool restoring_ = false;  // restore_pause() until the park position is verified
   WindowPolicy window_;
   PlannerWatch planner_watch_;
   std::string unknown_command_;  // the line before this one was "echo:Unknown command ..."
-  Phase phase_ = Phase::connecting;
+  PausePhases phases_;           // the pause: record, park, paused, resume check, resume; cancel
 
   std::optional<std::filesystem::path> path_;
   GcodeScan scan_;
@@ -316,15 +279,6 @@ class Streamer {
   bool firmware_waits_user_ = false;
   bool prompt_open_ = false;  // //action:prompt_begin ... prompt_end: answered with M876
 
-  PauseReason pause_reason_ = PauseReason::none;
-  PauseEvent pause_event_;
-  std::optional<Position> position_;
-  int position_requests_ = 0;
-  HostPause::Plan plan_;
-  PauseWatch pause_watch_;
-  ResumeMode resume_mode_ = ResumeMode::normal;
-  double idle_timeout_s_ = 0;               // idle_timeout_s
-  bool idle_timeout_stops_motors_ = false;  // idle_timeout_stops_motors
   Clock::time_point next_watch_{};
   Clock::time_point next_temperature_poll_{};
 

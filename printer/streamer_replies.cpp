@@ -34,33 +34,39 @@ void Streamer::handle_line(const std::string& line) {
   if (reply.kind != ReplyKind::temperature && reply.kind != ReplyKind::wait) {
     last_heard_ = now;
     probes_sent_ = 0;
-    if (stalled_) {
-      if (options_.resume_when_responding || (phase_ == Phase::paused && !restoring_)) {
-        stalled_ = false;
-        message(phase_ == Phase::paused ? "the printer answers again (still paused)"
-                                        : "the printer answers again: resuming");
-        if (phase_ == Phase::paused || restoring_) {
-          set_state(JobState::paused, pause_reason_, pause_event_.message);
-        } else {
-          set_state(JobState::printing);
-        }
-      } else if (job_.message.find("answers again") == std::string::npos) {
-        set_state(JobState::paused, PauseReason::not_responding,
-                  "the printer answers again: resume to continue; " + where());
-        message(job_.message);
-      }
-    }
+    if (stalled_) answered_again();
   }
   if (settling_ && reply.kind != ReplyKind::temperature) {
     settle_deadline_ = now + settle_quiet_;
   }
-  if (phase_ == Phase::paused && pause_watch_.check_text(line, now)) notify_attention();
+  if (phases_.paused() && phases_.watch().check_text(line, now)) apply(phases_.attention_step());
   if (reply.kind != ReplyKind::temperature && reply.kind != ReplyKind::ok) {
     // Marlin answers an unnumbered tail that is no command with this, then its ok.
     bool unknown =
         reply.kind == ReplyKind::echo && reply.text.find("Unknown command") != std::string::npos;
     unknown_command_ = unknown ? reply.text : std::string();
   }
+  dispatch_reply(reply);
+}
+
+void Streamer::answered_again() {
+  if (options_.resume_when_responding || (phases_.paused() && !phases_.restoring())) {
+    stalled_ = false;
+    message(phases_.paused() ? "the printer answers again (still paused)"
+                             : "the printer answers again: resuming");
+    if (phases_.paused() || phases_.restoring()) {
+      set_state(JobState::paused, phases_.reason(), phases_.event().message);
+    } else {
+      set_state(JobState::printing);
+    }
+  } else if (job_.message.find("answers again") == std::string::npos) {
+    set_state(JobState::paused, PauseReason::not_responding,
+              "the printer answers again: resume to continue; " + where());
+    message(job_.message);
+  }
+}
+
+void Streamer::dispatch_reply(const PrinterReply& reply) {
   switch (reply.kind) {
     case ReplyKind::ok:
       handle_ok(reply);
@@ -86,9 +92,8 @@ void Streamer::handle_line(const std::string& line) {
       }
       break;
     case ReplyKind::position:
-      if (reply.position && (phase_ == Phase::recording || phase_ == Phase::verifying ||
-                             phase_ == Phase::resume_check)) {
-        position_ = reply.position;
+      if (reply.position && phases_.wants_position()) {
+        phases_.note_position(*reply.position);
       }
       break;
     case ReplyKind::firmware_info:
@@ -146,7 +151,7 @@ void Streamer::watch_planner(std::int64_t ok_line, int planner_free) {
   const auto entry = std::find_if(in_flight.begin(), in_flight.end(),
                                   [&](const InFlight& f) { return f.n && *f.n == ok_line; });
   bool move = false;
-  if (entry != in_flight.end() && entry->source && phase_ == Phase::streaming) {
+  if (entry != in_flight.end() && entry->source && phases_.streaming()) {
     const std::string& c = entry->command;
     move = c.size() >= 2 && c[0] == 'G' && c[1] >= '0' && c[1] <= '3' &&
            (c.size() == 2 || c[2] == ' ');
@@ -224,7 +229,7 @@ void Streamer::stray_ack(const PrinterReply& reply) {
     if (stray.ran_command) ++job_.stray_commands;
   }
   stray.pausing = stray.ran_command && options_.stray_command == StrayPolicy::pause &&
-                  phase_ == Phase::streaming && !is_final(job_.state);
+                  phases_.streaming() && !is_final(job_.state);
   std::string lines = stray.lines_in_flight.empty()
                           ? std::string("no line in flight")
                           : fmt::format("lines {} to {} in flight", stray.lines_in_flight.front(),

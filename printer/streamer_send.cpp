@@ -63,7 +63,7 @@ void Streamer::pump() {
       std::string next = std::move(queue_.front());
       queue_.pop_front();
       send_new(next, std::nullopt);
-    } else if (phase_ != Phase::streaming || !source_ || source_done_ || !send_from_file()) {
+    } else if (!phases_.streaming() || !source_ || source_done_ || !send_from_file()) {
       return;
     }
   }

@@ -40,7 +40,7 @@ void Streamer::check_timers(Clock::time_point now) {
         }
         last_heard_ = now;
         send_probe();
-      } else if (phase_ == Phase::connecting) {
+      } else if (phases_.phase() == Phase::connecting) {
         finish(JobState::failed, "the printer stopped answering during the handshake");
       } else {
         stall(fmt::format("the printer is not responding (no reply to {} M105 probes)",
@@ -48,8 +48,8 @@ void Streamer::check_timers(Clock::time_point now) {
       }
     }
   }
-  if (phase_ == Phase::paused && !stalled_ && idle() && now >= next_watch_) watch_pause(now);
-  if (phase_ == Phase::streaming && !stalled_ && now >= next_temperature_poll_)
+  if (phases_.paused() && !stalled_ && idle() && now >= next_watch_) watch_pause(now);
+  if (phases_.streaming() && !stalled_ && now >= next_temperature_poll_)
     poll_temperatures(now);
 }
 
@@ -69,7 +69,7 @@ void Streamer::poll_temperatures(Clock::time_point now) {
 }
 
 void Streamer::watch_pause(Clock::time_point now) {
-  next_watch_ = now + seconds(pause_watch_.keepalive_interval_s(options_.paused_poll_s));
+  next_watch_ = now + seconds(phases_.watch().keepalive_interval_s(options_.paused_poll_s));
   // The keep-awake command goes whatever the auto-report: a report does not tell the firmware
   // that a host is there. Without auto-report, M105 also brings the temperatures to watch.
   if (!options_.keepalive_command.empty()) queue_.push_back(options_.keepalive_command);
@@ -78,30 +78,17 @@ void Streamer::watch_pause(Clock::time_point now) {
   bool raised = false;
   {
     std::lock_guard lock(mutex_);
-    raised = pause_watch_.check_temperatures(temps_, now);
+    raised = phases_.watch().check_temperatures(temps_, now);
   }
-  if (raised) notify_attention();
-  if (auto warning = pause_watch_.take_warning()) message(*warning);
-}
-
-void Streamer::notify_attention() {
-  const auto& attention = pause_watch_.attention();
-  if (!attention) return;
-  {
-    std::lock_guard lock(mutex_);
-    job_.attention = attention->message;
-  }
-  set_state(JobState::paused, pause_reason_, attention->message);
-  message("needs attention: " + attention->message);
-  pause_event_.attention = attention;
-  if (observer_) contained("streamer: on_paused", [&] { observer_->on_paused(pause_event_); });
+  if (raised) apply(phases_.attention_step());
+  if (auto warning = phases_.watch().take_warning()) message(*warning);
 }
 
 void Streamer::stall(const std::string& why) {
   stalled_ = true;
   // Parked, nothing waits to be sent: the pause the operator answers stays the one that matters
   // (its resume() resumes it), and the stall ends when the printer answers again.
-  if (phase_ == Phase::paused && !restoring_) {
+  if (phases_.paused() && !phases_.restoring()) {
     message(why + " while paused; " + where());
     return;
   }
