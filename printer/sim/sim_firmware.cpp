@@ -455,108 +455,124 @@ bool SimFirmware::step_head(double now_s) {
       case Phase::begin:
       case Phase::finish:
         return true;
-
       case Phase::planner:
-        if (!planner_.empty() &&
-            planner_.size() + 1 >= static_cast<std::size_t>(opt_.planner_blocks))
-          keepalive(c, now_s, planner_.front());  // up to when a slot frees
-        if (c.letter == 'G' && (c.code == 2 || c.code == 3)) {
-          if (!plan_arc(c, now_s)) return false;
-        } else {
-          if (planner_count(now_s) + 1 >= static_cast<std::size_t>(opt_.planner_blocks))
-            return false;
-          move(c, now_s);
-        }
-        finish(c, now_s);
-        return true;
-
-      case Phase::sync: {
-        if (!planner_.empty()) keepalive(c, now_s, planner_.back());
-        if (planner_count(now_s) > 0) return false;
-        const SimParams p = SimParams::parse(args_of(c.cmd));
-        if (c.letter == 'G' && (c.code == 4 || c.code == 28)) {
-          double duration_s = 0;
-          if (c.code == 4) {
-            duration_s = p.has('S') ? p.get('S') : p.get('P') / 1000.0;
-          } else {
-            duration_s = 1.0 + (std::abs(x_) + std::abs(y_)) / 50.0 + std::abs(z_) / 8.0;
-          }
-          stats_.sim_motion_s += duration_s;
-          start_wait(c, Phase::timed, now_s, opt_.time_scale, kBusyProcessing);
-          c.deadline_s = now_s + duration_s * opt_.time_scale;
-          break;
-        }
-        if (c.letter == 'M' && c.code == 400) {
-          finish(c, now_s);
-          return true;
-        }
-        // M0/M1/M600: wait for the user (M108, M876 S<n>), M0 S<s>/P<ms> with a timeout
-        double timeout_s = kInf;
-        if (c.code != 600) {
-          if (p.has('S')) timeout_s = p.get('S');
-          if (p.has('P')) timeout_s = p.get('P') / 1000.0;
-          std::string_view text = args_of(c.cmd);
-          if (!text.empty() && !p.has('S') && !p.has('P')) print("echo:" + std::string(text));
-        }
-        if (opt_.prompt_support) {
-          print("//action:prompt_end");
-          print(c.code == 600 ? "//action:prompt_begin Nozzle Parked"
-                : c.code == 1 ? "//action:prompt_begin M1 Stop"
-                              : "//action:prompt_begin M0 Stop");
-          print("//action:prompt_button Continue");
-          print("//action:prompt_show");
-        }
-        wait_for_user_ = true;
-        start_wait(c, Phase::user, now_s, 1.0, kBusyPausedForUser);
-        c.deadline_s = now_s + timeout_s;
-        break;
-      }
-
+        return step_planner(c, now_s);
+      case Phase::sync:
+        if (auto finished = step_sync(c, now_s)) return *finished;
+        break;  // a timed or user wait began: its phase runs at once
       case Phase::timed:
-        // Keepalives up to the end of the wait even when we look late (a loaded machine).
-        keepalive(c, now_s, c.deadline_s);
-        if (now_s < c.deadline_s) return false;
-        if (c.code == 28) {
-          const SimParams p = SimParams::parse(args_of(c.cmd));
-          const bool all = !p.seen('X') && !p.seen('Y') && !p.seen('Z');
-          if (all || p.seen('X')) x_ = 0;
-          if (all || p.seen('Y')) y_ = 0;
-          if (all || p.seen('Z')) z_ = 0;
-          steppers_on_ = true;
-          timers_.note_motion(now_s, false);
-        } else {
-          timers_.note_dwell(now_s);
-        }
-        finish(c, now_s);
-        return true;
-
-      case Phase::heating: {
-        const SimHeater& h = c.heater == 0 ? hotend_ : bed_;
-        // Done when the curve is within the window (analytically, so a late look at the clock
-        // neither loses nor adds reports or keepalives).
-        const double done_s = c.wait_cooling ? h.time_within_s(opt_.temp_window_c)
-                                             : h.time_reaching_s(h.target_c() - opt_.temp_window_c);
-        const double upto = std::min(now_s, done_s);
-        heater_reports(c, upto);
-        keepalive(c, now_s, done_s);
-        if (now_s < done_s && wait_for_heatup_) return false;
-        wait_for_heatup_ = false;
-        timers_.note_motion(now_s, false);  // Marlin's heat waits keep the steppers' timers reset
-        finish(c, now_s);
-        return true;
-      }
-
+        return step_timed(c, now_s);
+      case Phase::heating:
+        return step_heating(c, now_s);
       case Phase::user:
-        if (wait_for_user_ && now_s < c.deadline_s) {
-          keepalive(c, now_s);
-          return false;
-        }
-        wait_for_user_ = false;
-        if (opt_.prompt_support) print("//action:prompt_end");
-        finish(c, now_s);
-        return true;
+        return step_user(c, now_s);
     }
   }
+}
+
+bool SimFirmware::step_planner(Command& c, double now_s) {
+  if (!planner_.empty() && planner_.size() + 1 >= static_cast<std::size_t>(opt_.planner_blocks))
+    keepalive(c, now_s, planner_.front());  // up to when a slot frees
+  if (c.letter == 'G' && (c.code == 2 || c.code == 3)) {
+    if (!plan_arc(c, now_s)) return false;
+  } else {
+    if (planner_count(now_s) + 1 >= static_cast<std::size_t>(opt_.planner_blocks)) return false;
+    move(c, now_s);
+  }
+  finish(c, now_s);
+  return true;
+}
+
+std::optional<bool> SimFirmware::step_sync(Command& c, double now_s) {
+  if (!planner_.empty()) keepalive(c, now_s, planner_.back());
+  if (planner_count(now_s) > 0) return false;
+  const SimParams p = SimParams::parse(args_of(c.cmd));
+  if (c.letter == 'G' && (c.code == 4 || c.code == 28)) {
+    double duration_s = 0;
+    if (c.code == 4) {
+      duration_s = p.has('S') ? p.get('S') : p.get('P') / 1000.0;
+    } else {
+      duration_s = 1.0 + (std::abs(x_) + std::abs(y_)) / 50.0 + std::abs(z_) / 8.0;
+    }
+    stats_.sim_motion_s += duration_s;
+    start_wait(c, Phase::timed, now_s, opt_.time_scale, kBusyProcessing);
+    c.deadline_s = now_s + duration_s * opt_.time_scale;
+    return std::nullopt;
+  }
+  if (c.letter == 'M' && c.code == 400) {
+    finish(c, now_s);
+    return true;
+  }
+  wait_for_user(c, now_s, p);
+  return std::nullopt;
+}
+
+void SimFirmware::wait_for_user(Command& c, double now_s, const SimParams& p) {
+  // M0/M1/M600: wait for the user (M108, M876 S<n>), M0 S<s>/P<ms> with a timeout
+  double timeout_s = kInf;
+  if (c.code != 600) {
+    if (p.has('S')) timeout_s = p.get('S');
+    if (p.has('P')) timeout_s = p.get('P') / 1000.0;
+    std::string_view text = args_of(c.cmd);
+    if (!text.empty() && !p.has('S') && !p.has('P')) print("echo:" + std::string(text));
+  }
+  if (opt_.prompt_support) {
+    print("//action:prompt_end");
+    print(c.code == 600 ? "//action:prompt_begin Nozzle Parked"
+          : c.code == 1 ? "//action:prompt_begin M1 Stop"
+                        : "//action:prompt_begin M0 Stop");
+    print("//action:prompt_button Continue");
+    print("//action:prompt_show");
+  }
+  wait_for_user_ = true;
+  start_wait(c, Phase::user, now_s, 1.0, kBusyPausedForUser);
+  c.deadline_s = now_s + timeout_s;
+}
+
+bool SimFirmware::step_timed(Command& c, double now_s) {
+  // Keepalives up to the end of the wait even when we look late (a loaded machine).
+  keepalive(c, now_s, c.deadline_s);
+  if (now_s < c.deadline_s) return false;
+  if (c.code == 28) {
+    const SimParams p = SimParams::parse(args_of(c.cmd));
+    const bool all = !p.seen('X') && !p.seen('Y') && !p.seen('Z');
+    if (all || p.seen('X')) x_ = 0;
+    if (all || p.seen('Y')) y_ = 0;
+    if (all || p.seen('Z')) z_ = 0;
+    steppers_on_ = true;
+    timers_.note_motion(now_s, false);
+  } else {
+    timers_.note_dwell(now_s);
+  }
+  finish(c, now_s);
+  return true;
+}
+
+bool SimFirmware::step_heating(Command& c, double now_s) {
+  const SimHeater& h = c.heater == 0 ? hotend_ : bed_;
+  // Done when the curve is within the window (analytically, so a late look at the clock neither
+  // loses nor adds reports or keepalives).
+  const double done_s = c.wait_cooling ? h.time_within_s(opt_.temp_window_c)
+                                       : h.time_reaching_s(h.target_c() - opt_.temp_window_c);
+  const double upto = std::min(now_s, done_s);
+  heater_reports(c, upto);
+  keepalive(c, now_s, done_s);
+  if (now_s < done_s && wait_for_heatup_) return false;
+  wait_for_heatup_ = false;
+  timers_.note_motion(now_s, false);  // Marlin's heat waits keep the steppers' timers reset
+  finish(c, now_s);
+  return true;
+}
+
+bool SimFirmware::step_user(Command& c, double now_s) {
+  if (wait_for_user_ && now_s < c.deadline_s) {
+    keepalive(c, now_s);
+    return false;
+  }
+  wait_for_user_ = false;
+  if (opt_.prompt_support) print("//action:prompt_end");
+  finish(c, now_s);
+  return true;
 }
 
 }  // namespace zipfab::printer::sim

@@ -88,7 +88,15 @@ class SimFirmware {
   void early_command(const std::string& command, double now_s);
 
   // execution
-  bool step_head(double now_s);          // true when the head command finished
+  bool step_head(double now_s);  // true when the head command finished
+  // step_head's phases; each is true when the command finished. step_sync is empty when it
+  // began a timed or user wait (that phase runs next).
+  bool step_planner(Command& c, double now_s);
+  std::optional<bool> step_sync(Command& c, double now_s);
+  void wait_for_user(Command& c, double now_s, const SimParams& p);  // M0/M1/M600
+  bool step_timed(Command& c, double now_s);
+  bool step_heating(Command& c, double now_s);
+  bool step_user(Command& c, double now_s);
   bool begin(Command& c, double now_s);  // printer/sim/sim_commands.cpp
 
   // The commands (printer/sim/sim_commands.cpp), found by letter and number in one table.

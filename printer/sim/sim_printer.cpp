@@ -19,15 +19,12 @@
 #include <stdexcept>
 #include <thread>
 
+#include "printer/sim/sim_cable.hpp"
 #include "printer/sim/sim_firmware.hpp"
 
 namespace zipfab::printer::sim {
 
 namespace {
-
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr std::size_t kWireBytes = 4096;      // what the "cable" holds before the host blocks
-constexpr std::size_t kMaxTxBytes = 1 << 20;  // output kept while nobody reads the pty
 
 void set_cloexec_nonblock(int fd, bool nonblock) {
   fcntl(fd, F_SETFD, fcntl(fd, F_GETFD) | FD_CLOEXEC);
@@ -86,6 +83,8 @@ struct SimPrinter::Impl {
   }
 
   void run();
+  // Sleeps up to `wait_s` for the pty, the cable or a wake-up; false when the pty is gone.
+  bool wait_until(const SimCable& cable, double wait_s);
 };
 
 SimPrinter::SimPrinter(SimOptions options) : impl_(std::make_unique<Impl>()) {
@@ -204,102 +203,19 @@ void SimPrinter::Impl::run() {
     started_at = t0;
   }
   const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-  const double byte_s = opt.baud > 0 ? 10.0 / static_cast<double>(opt.baud) : 0.0;
 
   SimFirmware fw(
       opt, [this](const TraceEntry& e) { on_entry(e); },
       [this](const TraceEvent& e) { on_event(e); });
   fw.boot(0);
-
-  std::deque<std::pair<double, char>> wire;  // bytes on their way to the UART
-  double last_arrival = 0;
-  double cursor = 0;                                   // firmware time
-  std::deque<std::pair<double, std::string>> delayed;  // output not yet due (reply latency)
-  std::string tx;
-  double tx_next = 0;
-  bool tx_blocked = false;
+  SimCable cable(master, opt.baud, opt.reply_latency_s);
   last_flush = Clock::now();
 
-  // Feeds the firmware every byte and every wakeup up to `now`, in time order.
-  const auto process = [&](double now) {
-    int idle_spins = 0;
-    for (int guard = 0; guard < 1000000; ++guard) {
-      const double t_fw = fw.next_wakeup_s(cursor);
-      const double t_byte = wire.empty() ? kInf : wire.front().first;
-      if (std::min(t_fw, t_byte) > now) break;
-      if (t_fw < t_byte) {
-        cursor = std::max(cursor, t_fw);
-        fw.run(cursor);
-        if (fw.disconnect_requested()) return;
-        if (++idle_spins > 1000) break;  // no progress: try again on the next turn
-        continue;
-      }
-      idle_spins = 0;
-      cursor = std::max(cursor, t_byte);
-      fw.run(cursor);  // drain the ring as of the byte's arrival
-      const std::size_t room = std::max<std::size_t>(fw.rx_free(), 1);
-      const double limit = std::min(now, t_fw);
-      std::string chunk;
-      double t_last = t_byte;
-      while (!wire.empty() && chunk.size() < room &&
-             (chunk.empty() || wire.front().first <= limit)) {
-        t_last = wire.front().first;
-        chunk += wire.front().second;
-        wire.pop_front();
-      }
-      cursor = std::max(cursor, t_last);
-      fw.receive(chunk, cursor);
-      fw.run(cursor);
-      if (fw.disconnect_requested()) return;
-    }
-    fw.run(std::max(cursor, now));
-    cursor = std::max(cursor, now);
-  };
-
-  const auto write_tx = [&](double now) {
-    if (tx.empty()) return;
-    std::size_t allowed = tx.size();
-    if (byte_s > 0) {
-      if (now < tx_next) return;
-      allowed = std::min(tx.size(), static_cast<std::size_t>((now - tx_next) / byte_s) + 1);
-    }
-    const ssize_t n = ::write(master, tx.data(), allowed);
-    if (n > 0) {
-      tx.erase(0, static_cast<std::size_t>(n));
-      tx_next += static_cast<double>(n) * byte_s;
-      tx_blocked = false;
-    } else if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {
-      tx_blocked = true;
-    }
-  };
-
-  char buf[4096];
   while (!stop_requested) {
     const double now = elapsed();
-
-    // 1. read what the host wrote, as long as the "cable" has room
-    if (wire.size() < kWireBytes) {
-      const ssize_t n = ::read(master, buf, std::min(sizeof buf, kWireBytes - wire.size()));
-      for (ssize_t i = 0; i < n; ++i) {
-        last_arrival = std::max(last_arrival, now) + byte_s;
-        wire.emplace_back(byte_s > 0 ? last_arrival : now, buf[i]);
-      }
-    }
-
-    // 2. the firmware, up to now
-    process(now);
-
-    // 3. its output, after the reply latency, paced at the baud rate
-    std::string out = fw.take_output();
-    if (!out.empty()) delayed.emplace_back(now + opt.reply_latency_s, std::move(out));
-    while (!delayed.empty() && delayed.front().first <= now) {
-      if (tx.empty()) tx_next = std::max(tx_next, delayed.front().first);
-      tx += delayed.front().second;
-      delayed.pop_front();
-      if (tx.size() > kMaxTxBytes) tx.erase(0, tx.size() - kMaxTxBytes);
-    }
-    write_tx(now);
-
+    cable.read_host(now);                      // 1. what the host wrote, while the cable has room
+    cable.feed(fw, now);                       // 2. the firmware, up to now
+    cable.send_output(fw.take_output(), now);  // 3. its output, after the latency, at the baud
     {
       std::lock_guard lock(mu);
       stats = fw.stats();
@@ -309,47 +225,11 @@ void SimPrinter::Impl::run() {
       last_flush = Clock::now();
     }
     if (fw.disconnect_requested()) break;
-
     // 4. sleep until the next thing happens
-    // Bytes matter to the firmware only at a line end, or when they would fill the ring; the
-    // ones before are delivered then, in order and with their own arrival times.
-    double next = fw.next_wakeup_s(cursor);
-    if (!wire.empty()) {
-      const std::size_t fill = fw.rx_free();
-      for (std::size_t i = 0; i < wire.size(); ++i) {
-        if (wire[i].second == '\n' || wire[i].second == '\r' || i >= fill) {
-          next = std::min(next, wire[i].first);
-          break;
-        }
-      }
-    }
-    if (!tx.empty() && !tx_blocked) next = std::min(next, tx_next);
-    if (!delayed.empty()) next = std::min(next, delayed.front().first);
-    double wait_s = std::clamp(next - elapsed(), 0.0, 0.1);
-    pollfd fds[2] = {{wake[0], POLLIN, 0}, {master, 0, 0}};
-    if (wire.size() < kWireBytes) fds[1].events |= POLLIN;
-    if (!tx.empty() && tx_blocked) fds[1].events |= POLLOUT;
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(wait_s);
-    ts.tv_nsec = static_cast<long>((wait_s - static_cast<double>(ts.tv_sec)) * 1e9);
-    const int r = ppoll(fds, 2, &ts, nullptr);
-    if (r < 0 && errno != EINTR) break;
-    if (r > 0 && (fds[0].revents & POLLIN)) {
-      char drain[64];
-      while (::read(wake[0], drain, sizeof drain) > 0) {
-      }
-    }
-    if (r > 0 && (fds[1].revents & (POLLERR | POLLNVAL))) break;
+    if (!wait_until(cable, std::clamp(cable.next_event_s(fw) - elapsed(), 0.0, 0.1))) break;
   }
 
-  // Best effort: the last replies, then the stats line.
-  if (!fw.disconnect_requested()) {
-    for (auto& [due, text] : delayed) tx += text;
-    tx += fw.take_output();
-    if (!tx.empty()) {
-      [[maybe_unused]] const auto n = ::write(master, tx.data(), tx.size());
-    }
-  }
+  if (!fw.disconnect_requested()) cable.flush(fw);  // best effort: the last replies
   {
     std::lock_guard lock(mu);
     stats = fw.stats();
@@ -361,6 +241,21 @@ void SimPrinter::Impl::run() {
   }
   close_pty();
   running = false;
+}
+
+bool SimPrinter::Impl::wait_until(const SimCable& cable, double wait_s) {
+  pollfd fds[2] = {{wake[0], POLLIN, 0}, {master, cable.poll_events(), 0}};
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(wait_s);
+  ts.tv_nsec = static_cast<long>((wait_s - static_cast<double>(ts.tv_sec)) * 1e9);
+  const int r = ppoll(fds, 2, &ts, nullptr);
+  if (r < 0 && errno != EINTR) return false;
+  if (r > 0 && (fds[0].revents & POLLIN)) {
+    char drain[64];
+    while (::read(wake[0], drain, sizeof drain) > 0) {
+    }
+  }
+  return !(r > 0 && (fds[1].revents & (POLLERR | POLLNVAL)));
 }
 
 }  // namespace zipfab::printer::sim
