@@ -1,6 +1,7 @@
 // MeshSlicer: cuts a closed mesh with horizontal planes into closed outlines (Clipper polygons).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "geometry/clipper_units.hpp"
@@ -26,6 +27,19 @@ class MeshSlicer {
   ClipperLib::Paths slice_at(double height, double dx = 0, double dy = 0) const;
 
  private:
+  // The triangles each plane crosses (zmin < z <= zmax), in compressed rows: plane p's are
+  // triangles[start[p] .. start[p + 1]).
+  struct PlaneBuckets {
+    std::vector<std::uint32_t> start;
+    std::vector<std::uint32_t> triangles;
+  };
+  PlaneBuckets bucket_triangles(const std::vector<double>& z_sorted) const;
+  // The cut at `z` from triangle `first` across shared edges, stamping each triangle with
+  // `mark`; true when it closed (the loop is in `loop`).
+  bool walk_loop(std::uint32_t first, double z, std::uint32_t mark,
+                 std::vector<std::uint32_t>& stamp, double dx, double dy,
+                 ClipperLib::Path& loop) const;
+
   const TriangleMesh& mesh_;
   const MeshTopology& topology_;
 };

@@ -25,14 +25,11 @@ bool segments_cross(Point2 a, Point2 b, Point2 c, Point2 d) {
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-}  // namespace
+using Triangles = std::vector<std::array<std::uint32_t, 3>>;
 
-std::vector<std::array<std::uint32_t, 3>> PolygonTriangulator::triangulate(
-    const Polygon2& outer, const std::vector<Polygon2>& holes) {
-  std::vector<Point2> points(outer.begin(), outer.end());
-  std::vector<std::uint32_t> ring(outer.size());
-  for (std::uint32_t i = 0; i < ring.size(); ++i) ring[i] = i;
-
+// Splices each hole into `ring` (indices into `points`, which get the holes' vertices).
+void bridge_holes(std::vector<Point2>& points, std::vector<std::uint32_t>& ring,
+                  const std::vector<Polygon2>& holes) {
   // Bridge holes in, rightmost hole first, each from its rightmost vertex to the nearest outer
   // vertex the bridge can reach without crossing an edge.
   std::vector<std::size_t> order(holes.size());
@@ -83,8 +80,11 @@ std::vector<std::array<std::uint32_t, 3>> PolygonTriangulator::triangulate(
     spliced.insert(spliced.end(), ring.begin() + static_cast<std::ptrdiff_t>(best) + 1, ring.end());
     ring = std::move(spliced);
   }
+}
 
-  std::vector<std::array<std::uint32_t, 3>> triangles;
+// Ear clipping of the bridged ring.
+Triangles clip_ears(const std::vector<Point2>& points, const std::vector<std::uint32_t>& ring) {
+  Triangles triangles;
   triangles.reserve(ring.size());
   std::vector<std::uint32_t> v = ring;
   std::size_t guard = 0;
@@ -113,6 +113,17 @@ std::vector<std::array<std::uint32_t, 3>> PolygonTriangulator::triangulate(
   if (v.size() == 3 && std::abs(cross(points[v[0]], points[v[1]], points[v[2]])) > 0)
     triangles.push_back({v[0], v[1], v[2]});
   return triangles;
+}
+
+}  // namespace
+
+std::vector<std::array<std::uint32_t, 3>> PolygonTriangulator::triangulate(
+    const Polygon2& outer, const std::vector<Polygon2>& holes) {
+  std::vector<Point2> points(outer.begin(), outer.end());
+  std::vector<std::uint32_t> ring(outer.size());
+  for (std::uint32_t i = 0; i < ring.size(); ++i) ring[i] = i;
+  bridge_holes(points, ring, holes);
+  return clip_ears(points, ring);
 }
 
 }  // namespace zipfab::geometry

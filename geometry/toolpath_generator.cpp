@@ -254,6 +254,41 @@ void ToolpathGenerator::fill_gaps(const Paths& gaps, const profiles::LayerRule& 
   }
 }
 
+ClipperLib::Paths ToolpathGenerator::add_walls(const Island& island,
+                                               const profiles::LayerRule& rule,
+                                               IslandToolpaths& out) const {
+  const double lw_mm = params_.line_width;
+  const double lw = lw_mm * units_per_mm;
+  const double min_loop_area = 0.01 * lw * lw;
+  const double min_loop_width = 0.6 * lw;
+  Paths all_loops;
+  for (int k = 0; k < std::max(0, rule.wall_count); ++k) {
+    // A loop narrower than min_loop_width would mostly overlap itself; gap fill does better.
+    Paths loops = opening(offset(island, -(0.5 + k) * lw), min_loop_width / 2);
+    loops.erase(std::remove_if(loops.begin(), loops.end(),
+                               [&](const auto& loop) {
+                                 return std::abs(ClipperLib::Area(loop)) < min_loop_area;
+                               }),
+                loops.end());
+    if (loops.empty()) break;  // the inner walls no longer fit; gap fill takes over
+    std::vector<ExtrusionPath> level;
+    const Feature feature = k == 0 ? Feature::outer_wall : Feature::inner_wall;
+    for (const auto& loop : loops) {
+      ExtrusionPath path;
+      path.feature = feature;
+      path.closed = true;
+      path.width = lw_mm;
+      path.flow = rule.flow_of(feature);
+      path.points.reserve(loop.size());
+      for (const auto& p : loop) path.points.push_back(to_point(p));
+      level.push_back(std::move(path));
+    }
+    out.walls.push_back(std::move(level));
+    all_loops.insert(all_loops.end(), loops.begin(), loops.end());
+  }
+  return all_loops;
+}
+
 std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Island>& islands,
                                                          const Paths& supported,
                                                          const profiles::LayerRule& rule,
@@ -262,8 +297,6 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
   if (!rule.extrude) return result;
   const double lw_mm = params_.line_width;
   const double lw = lw_mm * units_per_mm;
-  const double min_loop_area = 0.01 * lw * lw;
-  const double min_loop_width = 0.6 * lw;
   const double angle =
       (params_.infill_angle_deg + 90.0 * (layer_index % 2)) * std::numbers::pi / 180.0;
   const int wall_count = std::max(0, rule.wall_count);
@@ -274,31 +307,7 @@ std::vector<IslandToolpaths> ToolpathGenerator::generate(const std::vector<Islan
   for (const Island& island : islands) {
     IslandToolpaths out;
     out.outline = island;
-    Paths all_loops;
-    for (int k = 0; k < wall_count; ++k) {
-      // A loop narrower than min_loop_width would mostly overlap itself; gap fill does better.
-      Paths loops = opening(offset(island, -(0.5 + k) * lw), min_loop_width / 2);
-      loops.erase(std::remove_if(loops.begin(), loops.end(),
-                                 [&](const auto& loop) {
-                                   return std::abs(ClipperLib::Area(loop)) < min_loop_area;
-                                 }),
-                  loops.end());
-      if (loops.empty()) break;  // the inner walls no longer fit; gap fill takes over
-      std::vector<ExtrusionPath> level;
-      const Feature feature = k == 0 ? Feature::outer_wall : Feature::inner_wall;
-      for (const auto& loop : loops) {
-        ExtrusionPath path;
-        path.feature = feature;
-        path.closed = true;
-        path.width = lw_mm;
-        path.flow = rule.flow_of(feature);
-        path.points.reserve(loop.size());
-        for (const auto& p : loop) path.points.push_back(to_point(p));
-        level.push_back(std::move(path));
-      }
-      out.walls.push_back(std::move(level));
-      all_loops.insert(all_loops.end(), loops.begin(), loops.end());
-    }
+    const Paths all_loops = add_walls(island, rule, out);
 
     // Inside the walls; skin and infill lines reach into the innermost wall by the overlap.
     const Paths inner = wall_count > 0 ? offset(island, -wall_count * lw) : island;

@@ -53,6 +53,9 @@ class ToolpathGenerator {
                                                            double phase_mm);
 
  private:
+  // The island's walls, outermost first, into `out`; returns every loop (for the gap fill).
+  ClipperLib::Paths add_walls(const Island& island, const profiles::LayerRule& rule,
+                              IslandToolpaths& out) const;
   void fill_gaps(const ClipperLib::Paths& gaps, const profiles::LayerRule& rule,
                  IslandToolpaths& out) const;
 

@@ -169,10 +169,9 @@ std::string DesignPipeline::layout_svg() const {
   return LayoutSvg::render(text, plates_, items_, {bed_width_, bed_depth_, margin_});
 }
 
-nlohmann::json DesignPipeline::manifest() const {
+nlohmann::json DesignPipeline::template_json() const {
   using nlohmann::json;
   const auto& t = *template_;
-  json m;
   json tj = {{"name", t.name()},
              {"pitch", t.pitch()},
              {"width", t.params().width},
@@ -196,7 +195,36 @@ nlohmann::json DesignPipeline::manifest() const {
                    {"snap_interference", round6(c.snap_interference)},
                    {"threshold", c.threshold}};
   }
-  m["template"] = tj;
+  return tj;
+}
+
+nlohmann::json DesignPipeline::frames_json() const {
+  using nlohmann::json;
+  json frames = json::array();
+  for (const auto& tooth : chain_->teeth()) {
+    const auto& f = tooth.frame;
+    const FlatTooth& ft = flat_->teeth()[tooth.index];
+    frames.push_back({{"tooth", tooth.index + 1},
+                      {"chain", tooth.chain == 0 ? "A" : "B"},
+                      {"s", round6(tooth.s)},
+                      {"origin", vec(f.origin)},
+                      {"pivot", vec(tooth.pivot)},
+                      {"tangent", vec(f.tangent)},
+                      {"normal", vec(f.normal)},
+                      {"binormal", vec(f.binormal)},
+                      {"theta_deg", round6(f.theta_deg)},
+                      {"source", f.frenet ? (f.reversed ? "frenet-reversed" : "frenet") : "rmf"},
+                      {"flat",
+                       {{"pivot", {round6(ft.pivot.x), round6(ft.pivot.y)}},
+                        {"angle_deg", round6(ft.angle * deg)}}}});
+  }
+  return frames;
+}
+
+nlohmann::json DesignPipeline::manifest() const {
+  using nlohmann::json;
+  json m;
+  m["template"] = template_json();
   m["arc_length"] = round6(spline_->length());
   m["teeth"] = chain_->size();
   m["teeth_per_chain"] = {{"A", chain_->count_in_chain(0)}, {"B", chain_->count_in_chain(1)}};
@@ -226,25 +254,7 @@ nlohmann::json DesignPipeline::manifest() const {
                     {"halvings", s.halvings}});
   }
   m["segments"] = segs;
-  json frames = json::array();
-  for (const auto& tooth : chain_->teeth()) {
-    const auto& f = tooth.frame;
-    const FlatTooth& ft = flat_->teeth()[tooth.index];
-    frames.push_back({{"tooth", tooth.index + 1},
-                      {"chain", tooth.chain == 0 ? "A" : "B"},
-                      {"s", round6(tooth.s)},
-                      {"origin", vec(f.origin)},
-                      {"pivot", vec(tooth.pivot)},
-                      {"tangent", vec(f.tangent)},
-                      {"normal", vec(f.normal)},
-                      {"binormal", vec(f.binormal)},
-                      {"theta_deg", round6(f.theta_deg)},
-                      {"source", f.frenet ? (f.reversed ? "frenet-reversed" : "frenet") : "rmf"},
-                      {"flat",
-                       {{"pivot", {round6(ft.pivot.x), round6(ft.pivot.y)}},
-                        {"angle_deg", round6(ft.angle * deg)}}}});
-  }
-  m["frames"] = frames;
+  m["frames"] = frames_json();
   m["assembly"] =
       "Print every plate; lay the mesh strips on the yellow areas when the print pauses. Zip the "
       "chains in tooth "

@@ -78,6 +78,8 @@ class DesignPipeline {
 
  private:
   void run();
+  nlohmann::json template_json() const;  // the tooth template and its check
+  nlohmann::json frames_json() const;    // each tooth's frame on the curve and on the plate
 
   DesignHeader header_;
   Design design_;

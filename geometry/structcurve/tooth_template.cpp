@@ -141,14 +141,12 @@ Polygons2 ToothTemplate::footprint(int i, bool cleared) const {
   return poly::to_polygons(poly::unite_all(parts));
 }
 
-void ToothTemplate::build() {
-  const double p = params_.pitch, a = pivot_offset_, r = peg_radius_, rs = socket_radius_;
-  const double w = neck_width_;
-  const Point2 e0 = pivot(0), e1 = pivot(1), e2 = pivot(2);
-  const double y0 = foot_bottom_, y1 = params_.width / 2 - a, rho = foot_radius_;
-
-  // Foot: a band on the mesh side, bounded by an arc about e0 on the left (the contact with
-  // tooth -2, which it slides along while swinging) and about e2 on the right (tooth 2's).
+Polygon2 ToothTemplate::foot_outline() const {
+  // A band on the mesh side, bounded by an arc about e0 on the left (the contact with tooth -2,
+  // which it slides along while swinging) and about e2 on the right (tooth 2's).
+  const double a = pivot_offset_, rho = foot_radius_;
+  const double y0 = foot_bottom_, y1 = params_.width / 2 - a;
+  const Point2 e0 = pivot(0), e2 = pivot(2);
   Polygon2 foot;
   const double psi_bottom = std::numbers::pi - std::asin(y0 / rho);
   const double psi_top = std::numbers::pi - std::asin(y1 / rho);
@@ -161,6 +159,39 @@ void ToothTemplate::build() {
     const double psi = psi_top + (psi_bottom - psi_top) * k / arc_points;
     foot.push_back({e0.x + rho * std::cos(psi), a + rho * std::sin(psi)});
   }
+  return foot;
+}
+
+ToothShape ToothTemplate::carved(const ToothShape& blank,
+                                 const std::array<std::vector<ToothShape>, 2>& current,
+                                 std::size_t slab) const {
+  const Point2 e0 = pivot(0);
+  double reach_radius = 0;
+  for (const auto& polygon : blank.all())
+    for (const auto& q : polygon)
+      reach_radius = std::max(reach_radius, std::hypot(q.x - e0.x, q.y - e0.y));
+  // Only what comes within the blank's reach of e0 can meet it while turning about e0.
+  const Paths reach = poly::to_paths({poly::circle(e0, reach_radius + 0.5, 192)});
+  std::vector<Paths> swept;
+  for (int j = -1; j >= -4; --j) {
+    const Paths near = poly::intersect(poly::to_paths(shifted(current, j, slab).all()), reach);
+    if (near.empty()) continue;
+    swept.push_back(poly::swept(poly::to_polygons(near), e0, 0, -open_angle_, sweep_step));
+  }
+  const Paths region = poly::unite_all(swept);
+  auto carve = [&](const Polygons2& part) {
+    return poly::to_polygons(poly::simplified(poly::subtract(poly::to_paths(part), region), 0.001));
+  };
+  return ToothShape{carve(blank.body), carve(blank.peg)};
+}
+
+void ToothTemplate::build() {
+  const double p = params_.pitch, a = pivot_offset_, r = peg_radius_, rs = socket_radius_;
+  const double w = neck_width_;
+  const Point2 e0 = pivot(0), e1 = pivot(1);
+  const double y0 = foot_bottom_;
+
+  const Polygon2 foot = foot_outline();
   // Strut: from inside the foot, just left of the next joint, down to the peg at e1.
   const double v_top = a + y0 + 1.0;
   // Tooth -1's strut (the mirror of this one) reaches e0 from its foot at (-0.3 - w/2, -v_top).
@@ -195,12 +226,6 @@ void ToothTemplate::build() {
     }
     return shape;
   };
-  auto reach_radius = [&](const ToothShape& shape) {
-    double far = 0;
-    for (const auto& polygon : shape.all())
-      for (const auto& q : polygon) far = std::max(far, std::hypot(q.x - e0.x, q.y - e0.y));
-    return far;
-  };
   auto set_tooth0 = [&](std::size_t slab, const ToothShape& shape) {
     current[0][slab] = shape;
     current[1][slab] = {poly::mirrored_v(shape.body, p), poly::mirrored_v(shape.peg, p)};
@@ -217,22 +242,7 @@ void ToothTemplate::build() {
         set_tooth0(k, current[0][0]);
         continue;
       }
-      const ToothShape b = blank(roles[k]);
-      // Only what comes within the blank's reach of e0 can meet it while turning about e0.
-      const Paths reach = poly::to_paths({poly::circle(e0, reach_radius(b) + 0.5, 192)});
-      std::vector<Paths> swept;
-      for (int j = -1; j >= -4; --j) {
-        const Paths near = poly::intersect(poly::to_paths(shifted(current, j, k).all()), reach);
-        if (near.empty()) continue;
-        swept.push_back(poly::swept(poly::to_polygons(near), e0, 0, -open_angle_, sweep_step));
-      }
-      const Paths region = poly::unite_all(swept);
-      auto carve = [&](const Polygons2& part) {
-        return poly::to_polygons(
-            poly::simplified(poly::subtract(poly::to_paths(part), region), 0.001));
-      };
-      ToothShape carved{carve(b.body), carve(b.peg)};
-      set_tooth0(k, carved);
+      set_tooth0(k, carved(blank(roles[k]), current, k));
     }
   }
   // Gap slabs (revolute-b): the socket as in the middle, no peg and no neck near the next joint,

@@ -85,6 +85,10 @@ class ToothTemplate {
  private:
   ToothTemplate() = default;
   void build();
+  Polygon2 foot_outline() const;
+  // A slab's blank minus what its four earlier neighbours (in `current`) sweep while they swing.
+  ToothShape carved(const ToothShape& blank, const std::array<std::vector<ToothShape>, 2>& current,
+                    std::size_t slab) const;
   void build_clearance();
   ToothShape shifted(const std::array<std::vector<ToothShape>, 2>& set, int i,
                      std::size_t slab) const;

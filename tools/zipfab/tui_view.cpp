@@ -104,84 +104,36 @@ int TuiView::put_wrapped(int row, int last_row, const std::string& text, int att
   return row;
 }
 
+TuiView::Styles TuiView::styles() const {
+  Styles styles;
+  styles.highlight = colors_ ? (COLOR_PAIR(banner_pair) | A_BOLD) : (A_REVERSE | A_BOLD);
+  styles.alert = colors_ ? (COLOR_PAIR(alert_pair) | A_BOLD) : (A_REVERSE | A_BOLD);
+  styles.header = colors_ ? (COLOR_PAIR(header_pair) | A_BOLD) : A_BOLD;
+  return styles;
+}
+
 void TuiView::draw(const TuiModel& model) {
   erase();
   const int key_row = LINES - 2;
   const int prompt_row = LINES - 1;
   const int last_body_row = key_row - 1;
-  const int highlight = colors_ ? (COLOR_PAIR(banner_pair) | A_BOLD) : (A_REVERSE | A_BOLD);
-  const int alert = colors_ ? (COLOR_PAIR(alert_pair) | A_BOLD) : (A_REVERSE | A_BOLD);
-  const int header = colors_ ? (COLOR_PAIR(header_pair) | A_BOLD) : A_BOLD;
+  const Styles style = styles();
 
   int row = 0;
   put(row++, 0, "zipfab tui — " + model.socket_path, A_BOLD);
   if (!model.connected) {
-    row = put_wrapped(row + 1, last_body_row, "zipfabd disconnected — retrying", alert);
+    row = put_wrapped(row + 1, last_body_row, "zipfabd disconnected — retrying", style.alert);
   }
   std::string banner_key;  // the confirm key the selected printer's banner asks for
   for (std::size_t i = 0; i < model.printers.size() && row <= last_body_row; ++i) {
-    const auto& printer = model.printers[i];
-    const auto& status = printer.status;
-    bool selected = model.printers.size() > 1 && i == model.selected;
-    ++row;
-    std::string title = fmt::format("{}{}  {}", selected ? "> " : "", json_text(status, "name"),
-                                    json_text(status, "state"));
-    std::string firmware = json_text(status, "firmware");
-    if (!firmware.empty()) title += "  (" + firmware + ")";
-    put(row, 0, std::string(static_cast<std::size_t>(std::max(0, COLS)), '-'), header);
-    put(row++, 2, " " + title + " ", header);
-    // Unplugged or switched off: why the port would not open (its jobs wait for it).
-    if (std::string error = json_text(status, "link_error");
-        !error.empty() && json_text(status, "state") == "offline")
-      row = put_wrapped(row, last_body_row, error, alert);
-    const auto& job = json_member(status, "job");
-    const auto& temperatures = json_member(status, "temperatures");
-    std::string temperature_line = "hotend " +
-                                   temperature_text(json_member(temperatures, "hotend")) +
-                                   "   bed " + temperature_text(json_member(temperatures, "bed"));
-    if (!job.is_object()) {
-      bool clear = json_member(status, "bed_clear").is_boolean() && status["bed_clear"].get<bool>();
-      put(row++, 2, "no job   bed " + std::string(clear ? "clear" : "not known clear"));
-      put(row++, 2, temperature_line);
-      continue;
-    }
-    put(row++, 2,
-        fmt::format(
-            "job {} {}  {}", json_integer(job, "id"), json_text(job, "name"),
-            json_text(job, "status") + (json_text(job, "pause_reason").empty()
-                                            ? std::string()
-                                            : " (" + json_text(job, "pause_reason") + ")")));
-    double percent = json_number(job, "percent");
-    int bar_width = std::clamp(COLS - 60, 10, 40);
-    long long layers = json_integer(job, "layers");
-    std::string layer_text =
-        layers > 0 ? fmt::format("layer {}/{}", std::max(0LL, json_integer(job, "layer")), layers)
-                   : std::string("layer -");
-    const auto& eta = json_member(job, "eta_s");
-    put(row++, 2,
-        fmt::format("{} {:5.1f} %   plate {}/{}   {}   ETA {}", progress_bar(percent, bar_width),
-                    percent, std::max(1LL, json_integer(job, "plate")),
-                    std::max(1LL, json_integer(job, "plates")), layer_text,
-                    eta.is_number() ? duration_text(eta.get<double>()) : std::string("--")));
-    put(row++, 2, temperature_line);
-    std::string banner = banner_text(job, printer.mesh);
-    if (!banner.empty()) {
-      row = put_wrapped(row, last_body_row, banner, highlight);
-      if (i == model.selected || model.printers.size() == 1) {
-        banner_key = confirmation_needed(job) == std::optional<std::string>("mesh-placed")
-                         ? "M mesh placed"
-                         : "B bed cleared";
-      }
-    } else if (auto waiting = waiting_text(job, printer.mesh); !waiting.empty()) {
-      // Operator and printer-not-responding pauses: r resumes.
-      row = put_wrapped(row, last_body_row, waiting, A_BOLD);
-    }
+    const bool acts_on = i == model.selected || model.printers.size() == 1;
+    row = draw_printer(row, last_body_row, model, i, acts_on ? &banner_key : nullptr);
   }
 
   // Recent events fill what is left, newest last.
   if (row + 2 <= last_body_row && !model.events.empty()) {
     ++row;
-    put(row++, 0, "recent events", header);
+    put(row++, 0, "recent events", style.header);
     int room = last_body_row - row + 1;
     std::size_t shown = std::min(model.events.size(), static_cast<std::size_t>(std::max(0, room)));
     for (std::size_t i = model.events.size() - shown; i < model.events.size(); ++i) {
@@ -194,11 +146,76 @@ void TuiView::draw(const TuiModel& model) {
   if (model.printers.size() > 1) keys += "  tab next printer";
   put(key_row, 0, keys, A_REVERSE);
   if (!model.prompt.empty()) {
-    put(prompt_row, 0, model.prompt, highlight);
+    put(prompt_row, 0, model.prompt, style.highlight);
   } else {
     put(prompt_row, 0, model.message);
   }
   refresh();
+}
+
+int TuiView::draw_printer(int row, int last_row, const TuiModel& model, std::size_t index,
+                          std::string* banner_key) {
+  const Styles style = styles();
+  const auto& printer = model.printers[index];
+  const auto& status = printer.status;
+  bool selected = model.printers.size() > 1 && index == model.selected;
+  ++row;
+  std::string title = fmt::format("{}{}  {}", selected ? "> " : "", json_text(status, "name"),
+                                  json_text(status, "state"));
+  std::string firmware = json_text(status, "firmware");
+  if (!firmware.empty()) title += "  (" + firmware + ")";
+  put(row, 0, std::string(static_cast<std::size_t>(std::max(0, COLS)), '-'), style.header);
+  put(row++, 2, " " + title + " ", style.header);
+  // Unplugged or switched off: why the port would not open (its jobs wait for it).
+  if (std::string error = json_text(status, "link_error");
+      !error.empty() && json_text(status, "state") == "offline")
+    row = put_wrapped(row, last_row, error, style.alert);
+  const auto& job = json_member(status, "job");
+  const auto& temperatures = json_member(status, "temperatures");
+  std::string temperature_line = "hotend " + temperature_text(json_member(temperatures, "hotend")) +
+                                 "   bed " + temperature_text(json_member(temperatures, "bed"));
+  if (!job.is_object()) {
+    bool clear = json_member(status, "bed_clear").is_boolean() && status["bed_clear"].get<bool>();
+    put(row++, 2, "no job   bed " + std::string(clear ? "clear" : "not known clear"));
+    put(row++, 2, temperature_line);
+    return row;
+  }
+  row = draw_job(row, job);
+  put(row++, 2, temperature_line);
+  std::string banner = banner_text(job, printer.mesh);
+  if (!banner.empty()) {
+    row = put_wrapped(row, last_row, banner, style.highlight);
+    if (banner_key) {
+      *banner_key = confirmation_needed(job) == std::optional<std::string>("mesh-placed")
+                        ? "M mesh placed"
+                        : "B bed cleared";
+    }
+  } else if (auto waiting = waiting_text(job, printer.mesh); !waiting.empty()) {
+    // Operator and printer-not-responding pauses: r resumes.
+    row = put_wrapped(row, last_row, waiting, A_BOLD);
+  }
+  return row;
+}
+
+int TuiView::draw_job(int row, const nlohmann::json& job) {
+  put(row++, 2,
+      fmt::format("job {} {}  {}", json_integer(job, "id"), json_text(job, "name"),
+                  json_text(job, "status") + (json_text(job, "pause_reason").empty()
+                                                  ? std::string()
+                                                  : " (" + json_text(job, "pause_reason") + ")")));
+  double percent = json_number(job, "percent");
+  int bar_width = std::clamp(COLS - 60, 10, 40);
+  long long layers = json_integer(job, "layers");
+  std::string layer_text =
+      layers > 0 ? fmt::format("layer {}/{}", std::max(0LL, json_integer(job, "layer")), layers)
+                 : std::string("layer -");
+  const auto& eta = json_member(job, "eta_s");
+  put(row++, 2,
+      fmt::format("{} {:5.1f} %   plate {}/{}   {}   ETA {}", progress_bar(percent, bar_width),
+                  percent, std::max(1LL, json_integer(job, "plate")),
+                  std::max(1LL, json_integer(job, "plates")), layer_text,
+                  eta.is_number() ? duration_text(eta.get<double>()) : std::string("--")));
+  return row;
 }
 
 }  // namespace zipfab::cli

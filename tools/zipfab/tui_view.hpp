@@ -39,7 +39,18 @@ class TuiView {
   int read_key();
 
  private:
+  struct Styles {
+    int highlight = 0;  // the wait banner and the prompt
+    int alert = 0;      // disconnected, a port that does not open
+    int header = 0;     // a printer's title line
+  };
+  Styles styles() const;
   int put_wrapped(int row, int last_row, const std::string& text, int attributes);
+  // A printer's panel from `row`; returns the row after it. `banner_key` (the printer the keys
+  // act on): set to the key its banner asks for.
+  int draw_printer(int row, int last_row, const TuiModel& model, std::size_t index,
+                   std::string* banner_key);
+  int draw_job(int row, const nlohmann::json& job);  // the job line and the progress line
   bool colors_ = false;
 };
 
