@@ -270,6 +270,125 @@ std::vector<double> measure_fsync(const fs::path& dir, int runs) {
   return sample;
 }
 
+// The socket answers, then the printer has been connected (handshake done).
+std::unique_ptr<ControlClient> connect_when_idle(DaemonProcess& daemon, const fs::path& socket) {
+  std::unique_ptr<ControlClient> calls;
+  for (auto deadline = Clock::now() + std::chrono::seconds(20); !calls;) {
+    if (daemon.exited())
+      throw std::runtime_error("zipfabd exited at start:\n" + read_text(daemon.log()));
+    try {
+      calls = std::make_unique<ControlClient>(socket);
+      calls->call("daemon.info");
+    } catch (const std::exception&) {
+      calls.reset();
+      if (Clock::now() > deadline)
+        throw std::runtime_error("zipfabd did not answer within 20 s:\n" + read_text(daemon.log()));
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  }
+  for (auto deadline = Clock::now() + std::chrono::seconds(20);;) {
+    auto status = calls->call("printer.status");
+    if (status.value("state", "") == "idle") break;
+    if (Clock::now() > deadline)
+      throw std::runtime_error("the printer did not become idle within 20 s: " + status.dump());
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return calls;
+}
+
+// The job waits for the mesh and nothing else happens: the daemon only answers.
+void measure_round_trips(Setup& setup, ControlClient& calls, const Options& options,
+                         const fs::path& dir, const fs::path& socket, const fs::path& state) {
+  for (int i = 0; i < options.runs; ++i) {
+    auto start = Clock::now();
+    calls.call("daemon.info");
+    auto middle = Clock::now();
+    calls.call("printer.status");
+    auto end = Clock::now();
+    {
+      ControlClient fresh(socket);
+      fresh.call("daemon.info");
+    }
+    auto closed = Clock::now();
+    setup.info_ms.push_back(ms_between(start, middle));
+    setup.status_ms.push_back(ms_between(middle, end));
+    setup.connect_ms.push_back(ms_between(end, closed));
+  }
+  setup.fsync_ms = measure_fsync(state, options.runs);
+  // The CLI's start-up alone: the share of `zipfab resume` that is not the daemon's.
+  for (int i = 0; i < options.runs && fs::exists(options.zipfab); ++i) {
+    auto result = zipfab::bench::ProcessRun::run({options.zipfab.string(), "--help"},
+                                                 (dir / "help.out").string(),
+                                                 (dir / "help.err").string(), 30);
+    if (result.ok()) setup.cli_help_ms.push_back(result.wall_s * 1000);
+  }
+  // ... and what any process costs to start from here.
+  for (int i = 0; i < options.runs; ++i) {
+    auto result = zipfab::bench::ProcessRun::run({"/bin/true"}, (dir / "help.out").string(),
+                                                 (dir / "help.err").string(), 30);
+    if (result.ok()) setup.true_ms.push_back(result.wall_s * 1000);
+  }
+  fs::remove(dir / "help.out");
+  fs::remove(dir / "help.err");
+}
+
+// `zipfab resume --yes`, timed from its start (t0) to its exit (returned); false when it failed.
+bool resume_by_cli(Setup& setup, const Options& options, const fs::path& dir,
+                   const fs::path& socket, std::size_t index, Clock::time_point& t0,
+                   Clock::time_point& returned) {
+  const auto out = dir / fmt::format("resume-{}.out", index);
+  const auto err = dir / fmt::format("resume-{}.err", index);
+  t0 = Clock::now();
+  auto result = zipfab::bench::ProcessRun::run(
+      {options.zipfab.string(), "resume", "--yes", "--socket", socket.string()}, out.string(),
+      err.string(), 30);
+  returned = Clock::now();
+  if (!result.ok()) {
+    ++setup.cli_failures;
+    setup.cli_failure = result.describe(30) + ": " + last_lines(err, 3);
+    return false;
+  }
+  fs::remove(out);
+  fs::remove(err);
+  return true;
+}
+
+// job.resume over the socket, timed from the call (t0) to its answer (returned).
+bool resume_directly(ControlClient& calls, long long job, Clock::time_point& t0,
+                     Clock::time_point& returned) {
+  t0 = Clock::now();
+  calls.call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
+  returned = Clock::now();
+  return true;
+}
+
+// The return move in the simulator's trace, timed from the resume's start.
+void record_resume(Setup& setup, zipfab::printer::sim::SimPrinter& sim, std::size_t executed_before,
+                   int pause, double pause_x, double pause_y, bool by_cli, Clock::time_point t0,
+                   Clock::time_point returned) {
+  std::optional<ResumeTrace> trace;
+  for (auto deadline = Clock::now() + std::chrono::seconds(30); Clock::now() < deadline;) {
+    trace = find_resume(sim, executed_before, t0, pause_x, pause_y);
+    if (trace->return_move) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!trace || !trace->return_move)
+    throw std::runtime_error(fmt::format("pause {}: no return move within 30 s", pause));
+  if (!trace->return_to_pause_xy) ++setup.wrong_return_moves;
+  const double delay = ms_between(t0, *trace->return_move);
+  const double first = ms_between(t0, *trace->first_line);
+  setup.return_after_first_ms.push_back(ms_between(*trace->first_line, *trace->return_move));
+  if (by_cli) {
+    setup.cli_delay_ms.push_back(delay);
+    setup.cli_first_line_ms.push_back(first);
+    setup.cli_wall_ms.push_back(ms_between(t0, returned));
+  } else {
+    setup.direct_delay_ms.push_back(delay);
+    setup.direct_first_line_ms.push_back(first);
+    setup.direct_call_ms.push_back(ms_between(t0, returned));
+  }
+}
+
 Setup run_setup(const Options& options, long baud, const fs::path& dir, bool round_trips) {
   Setup setup;
   setup.baud = baud;
@@ -301,29 +420,7 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
                         << "    window: ping-pong\n";
   DaemonProcess daemon(options.zipfabd, config, options.log_level, dir / "zipfabd.log");
 
-  // The socket answers, then the printer has been connected (handshake done).
-  std::unique_ptr<ControlClient> calls;
-  for (auto deadline = Clock::now() + std::chrono::seconds(20); !calls;) {
-    if (daemon.exited())
-      throw std::runtime_error("zipfabd exited at start:\n" + read_text(daemon.log()));
-    try {
-      calls = std::make_unique<ControlClient>(socket);
-      calls->call("daemon.info");
-    } catch (const std::exception&) {
-      calls.reset();
-      if (Clock::now() > deadline)
-        throw std::runtime_error("zipfabd did not answer within 20 s:\n" + read_text(daemon.log()));
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  }
-  for (auto deadline = Clock::now() + std::chrono::seconds(20);;) {
-    auto status = calls->call("printer.status");
-    if (status.value("state", "") == "idle") break;
-    if (Clock::now() > deadline)
-      throw std::runtime_error("the printer did not become idle within 20 s: " + status.dump());
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-
+  std::unique_ptr<ControlClient> calls = connect_when_idle(daemon, socket);
   ControlClient events(socket);
   events.subscribe();
   auto submitted = calls->call("job.submit", {{"path", gcode.string()}});
@@ -336,67 +433,13 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
     const double pause_x = paused["position"].value("x", 0.0);
     const double pause_y = paused["position"].value("y", 0.0);
 
-    if (pause == 0 && round_trips) {
-      // The job waits for the mesh and nothing else happens: the daemon only answers.
-      for (int i = 0; i < options.runs; ++i) {
-        auto start = Clock::now();
-        calls->call("daemon.info");
-        auto middle = Clock::now();
-        calls->call("printer.status");
-        auto end = Clock::now();
-        {
-          ControlClient fresh(socket);
-          fresh.call("daemon.info");
-        }
-        auto closed = Clock::now();
-        setup.info_ms.push_back(ms_between(start, middle));
-        setup.status_ms.push_back(ms_between(middle, end));
-        setup.connect_ms.push_back(ms_between(end, closed));
-      }
-      setup.fsync_ms = measure_fsync(state, options.runs);
-      // The CLI's start-up alone: the share of `zipfab resume` that is not the daemon's.
-      for (int i = 0; i < options.runs && fs::exists(options.zipfab); ++i) {
-        auto result = zipfab::bench::ProcessRun::run({options.zipfab.string(), "--help"},
-                                                     (dir / "help.out").string(),
-                                                     (dir / "help.err").string(), 30);
-        if (result.ok()) setup.cli_help_ms.push_back(result.wall_s * 1000);
-      }
-      // ... and what any process costs to start from here.
-      for (int i = 0; i < options.runs; ++i) {
-        auto result = zipfab::bench::ProcessRun::run({"/bin/true"}, (dir / "help.out").string(),
-                                                     (dir / "help.err").string(), 30);
-        if (result.ok()) setup.true_ms.push_back(result.wall_s * 1000);
-      }
-      fs::remove(dir / "help.out");
-      fs::remove(dir / "help.err");
-    }
-
+    if (pause == 0 && round_trips) measure_round_trips(setup, *calls, options, dir, socket, state);
     const bool by_cli = have_cli && pause % 2 == 0;
     const std::size_t executed_before = sim.executed().size();
-    bool resumed = true;
     Clock::time_point t0, returned;
-    if (by_cli) {
-      const auto out = dir / fmt::format("resume-{}.out", cli_index);
-      const auto err = dir / fmt::format("resume-{}.err", cli_index);
-      ++cli_index;
-      t0 = Clock::now();
-      auto result = zipfab::bench::ProcessRun::run(
-          {options.zipfab.string(), "resume", "--yes", "--socket", socket.string()}, out.string(),
-          err.string(), 30);
-      returned = Clock::now();
-      if (result.ok()) {
-        fs::remove(out);
-        fs::remove(err);
-      } else {
-        ++setup.cli_failures;
-        setup.cli_failure = result.describe(30) + ": " + last_lines(err, 3);
-        resumed = false;
-      }
-    } else {
-      t0 = Clock::now();
-      calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
-      returned = Clock::now();
-    }
+    const bool resumed = by_cli
+                             ? resume_by_cli(setup, options, dir, socket, cli_index++, t0, returned)
+                             : resume_directly(*calls, job, t0, returned);
     if (!resumed) {  // the CLI failed: resume directly (if it did not), and do not count this
       try {
         calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
@@ -407,27 +450,7 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
 
     // The next pause (or the end) comes long after the return move: then read the trace.
     wait_event(events, job, {"resumed"}, daemon);
-    std::optional<ResumeTrace> trace;
-    for (auto deadline = Clock::now() + std::chrono::seconds(30); Clock::now() < deadline;) {
-      trace = find_resume(sim, executed_before, t0, pause_x, pause_y);
-      if (trace->return_move) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    if (!trace || !trace->return_move)
-      throw std::runtime_error(fmt::format("pause {}: no return move within 30 s", pause));
-    if (!trace->return_to_pause_xy) ++setup.wrong_return_moves;
-    const double delay = ms_between(t0, *trace->return_move);
-    const double first = ms_between(t0, *trace->first_line);
-    setup.return_after_first_ms.push_back(ms_between(*trace->first_line, *trace->return_move));
-    if (by_cli) {
-      setup.cli_delay_ms.push_back(delay);
-      setup.cli_first_line_ms.push_back(first);
-      setup.cli_wall_ms.push_back(ms_between(t0, returned));
-    } else {
-      setup.direct_delay_ms.push_back(delay);
-      setup.direct_first_line_ms.push_back(first);
-      setup.direct_call_ms.push_back(ms_between(t0, returned));
-    }
+    record_resume(setup, sim, executed_before, pause, pause_x, pause_y, by_cli, t0, returned);
   }
   wait_event(events, job, {"done"}, daemon);
   daemon.stop();
