@@ -2,7 +2,9 @@
 // and plugged in again, switched off between plates, or silent mid-print.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <memory>
+#include <thread>
 
 #include "tests/daemon_e2e/daemon_fixture.hpp"
 #include "tests/daemon_e2e/e2e_support.hpp"
@@ -165,6 +167,48 @@ TEST(DaemonEndToEnd, APrinterSwitchedOffBetweenPlatesIsWaitedForBeforeTheNextPla
   const auto commands = file_commands(plate_gcode(daemon, id, 2));
   EXPECT_EQ(executed_in_order(settled_trace(port_dir / "trace-2.jsonl"), commands),
             commands.size());
+}
+
+// A firmware without Cap:AUTOREPORT_TEMP reports temperatures only when asked: while printing,
+// the streamer's M105 every temperature_poll_s keeps `zipfab status` live.
+TEST(DaemonEndToEnd, WithoutAutoReportStatusShowsLiveTemperaturesWhilePrinting) {
+  DaemonFixture daemon("no-autoreport",
+                       DaemonFixture::default_printer(1, ", autoreport_temp: false") +
+                           "    set: [temperature_poll_s=1]\n");
+  const auto gcode = daemon.dir() / "slow-moves.gcode";
+  {
+    std::ofstream out(gcode);
+    out << "M140 S60\nM104 S215\nM190 S60\nM109 S215\nG28\nG90\nM83\nG1 Z0.3 F600\n";
+    // 0.5 s each: the planner (16 moves) fills, and the host streams for about 12 s.
+    for (int k = 0; k < 40; ++k) out << "G1 X" << (k % 2 ? 0 : 2.5) << " Y0 E0.1 F300\n";
+    out << "M104 S0\nM140 S0\n";
+  }
+  daemon.start();
+  const long long id = submit(daemon, gcode.string());
+  daemon.wait_status(id, "printing");
+  for (int sample = 0; sample < 3; ++sample) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    const auto status = daemon.call("printer.status", {{"printer", "sim1"}});
+    ASSERT_TRUE(status["job"].is_object()) << "sample " << sample << ": " << status.dump();
+    ASSERT_EQ(status["job"]["status"], "printing") << "sample " << sample << ": " << status.dump();
+    const auto& temperatures = status["temperatures"];
+    EXPECT_EQ(temperatures["hotend"]["target_c"], 215);
+    EXPECT_NEAR(temperatures["hotend"]["actual_c"].get<double>(), 215, 3);
+    EXPECT_EQ(temperatures["bed"]["target_c"], 60);
+    // Asked every second; a poll waits behind at most one 1-second move in ping-pong.
+    ASSERT_TRUE(temperatures["age_s"].is_number()) << temperatures.dump();
+    EXPECT_LT(temperatures["age_s"].get<double>(), 3.0) << "sample " << sample;
+    const auto shown = daemon.cli("status");
+    ASSERT_EQ(shown.exit_code, 0) << shown.err;
+    EXPECT_NE(shown.out.find("/215 °C"), std::string::npos) << shown.out;
+    EXPECT_NE(shown.out.find("/60 °C"), std::string::npos) << shown.out;
+    EXPECT_EQ(shown.out.find(" s old)"), std::string::npos) << shown.out;
+  }
+  daemon.wait_status(id, "done");
+  std::size_t polls = 0;
+  for (const auto& record : settled_trace(daemon.sim_trace()))
+    if (record.value("cmd", "").starts_with("M105")) ++polls;
+  EXPECT_GE(polls, 6u) << "M105 polls in the simulator's trace";
 }
 
 TEST(DaemonEndToEnd, APrinterThatStopsAnsweringPausesUntilTheOperatorResumes) {
