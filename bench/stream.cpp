@@ -94,27 +94,9 @@ struct Result {
   std::string note;
 };
 
-// Runs one host against a fresh simulator and reads the simulator's trace.
-Result run_host(const std::string& host, long baud, int latency_ms, bool advanced_ok,
-                const fs::path& gcode, const fs::path& dir) {
-  fs::create_directories(dir);
-  auto link = dir / "printer.pty";
-  auto trace = dir / "trace.jsonl";
-  fs::remove(link);
-  std::vector<std::string> sim_argv = {(binary_dir / "tools" / "zipfab-sim").string(),
-                                       "--link",
-                                       link.string(),
-                                       "--trace",
-                                       trace.string(),
-                                       "--baud",
-                                       std::to_string(baud),
-                                       "--reply-latency-ms",
-                                       std::to_string(latency_ms)};
-  if (advanced_ok) sim_argv.push_back("--advanced-ok");
-  pid_t sim = spawn(sim_argv, dir / "sim.out", dir / "sim.err");
-  for (int i = 0; i < 500 && !fs::exists(link); ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+// The command line of one host: Printrun's printcore through a small script, or zipfab stream.
+std::vector<std::string> host_command(const std::string& host, long baud, const fs::path& link,
+                                      const fs::path& gcode, const fs::path& dir) {
   std::vector<std::string> host_argv;
   if (host == "printcore") {
     // Printrun imports with the system interpreter only (BUILD-NOTES.md).
@@ -148,15 +130,14 @@ Result run_host(const std::string& host, long baud, int latency_ms, bool advance
                  "--window",
                  host == "zipfab-credit" ? "credit" : "ping-pong"};
   }
-  pid_t pid = spawn(host_argv, dir / "host.out", dir / "host.err");
-  int code = wait_for(pid);
-  ::kill(sim, SIGTERM);
-  wait_for(sim);
+  return host_argv;
+}
 
-  Result result;
+// The simulator's trace: commands executed (first and last time), bytes, overflows, resends.
+void read_trace(const fs::path& trace, Result& result, std::optional<double>& first,
+                std::optional<double>& last) {
   std::ifstream in(trace);
   std::string line;
-  std::optional<double> first, last;
   while (std::getline(in, line)) {
     auto value = nlohmann::json::parse(line, nullptr, false);
     if (value.is_discarded()) continue;
@@ -172,6 +153,38 @@ Result run_host(const std::string& host, long baud, int latency_ms, bool advance
       result.resends = value["resends_requested"].get<std::int64_t>();
     }
   }
+}
+
+// Runs one host against a fresh simulator and reads the simulator's trace.
+Result run_host(const std::string& host, long baud, int latency_ms, bool advanced_ok,
+                const fs::path& gcode, const fs::path& dir) {
+  fs::create_directories(dir);
+  auto link = dir / "printer.pty";
+  auto trace = dir / "trace.jsonl";
+  fs::remove(link);
+  std::vector<std::string> sim_argv = {(binary_dir / "tools" / "zipfab-sim").string(),
+                                       "--link",
+                                       link.string(),
+                                       "--trace",
+                                       trace.string(),
+                                       "--baud",
+                                       std::to_string(baud),
+                                       "--reply-latency-ms",
+                                       std::to_string(latency_ms)};
+  if (advanced_ok) sim_argv.push_back("--advanced-ok");
+  pid_t sim = spawn(sim_argv, dir / "sim.out", dir / "sim.err");
+  for (int i = 0; i < 500 && !fs::exists(link); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const std::vector<std::string> host_argv = host_command(host, baud, link, gcode, dir);
+  pid_t pid = spawn(host_argv, dir / "host.out", dir / "host.err");
+  int code = wait_for(pid);
+  ::kill(sim, SIGTERM);
+  wait_for(sim);
+
+  Result result;
+  std::optional<double> first, last;
+  read_trace(trace, result, first, last);
   result.ok = code == 0 && first && last && *last > *first;
   if (first && last) result.seconds = *last - *first;
   if (code != 0)

@@ -17,10 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-const std::string kTwoPlates = source_path("tests/daemon_e2e/data/two-plates.yaml").string();
-const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
-const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
-
 std::string small_bed_printer(double time_scale = 0) {
   return "  - name: sim1\n"
          "    port: sim\n"

@@ -16,6 +16,12 @@
 
 namespace zipfab::test {
 
+// The inputs the end-to-end tests share: a small tooth-arc part, a two-plate design, and a
+// printer profile with a small bed.
+inline const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
+inline const std::string kTwoPlates = source_path("tests/daemon_e2e/data/two-plates.yaml").string();
+inline const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
+
 // One command line of a G-code file as the streamer sends it.
 struct FileCommand {
   std::uint64_t line = 0;
@@ -97,6 +103,16 @@ inline long long submit(const DaemonFixture& daemon, const std::string& argument
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
   auto jobs = daemon.call("job.list")["jobs"];
   return jobs.back()["id"].get<long long>();
+}
+
+// A job that waits (status ready) for a printer it cannot reach, saying why in its message.
+inline nlohmann::json wait_until_waiting(const DaemonFixture& daemon, long long id) {
+  return daemon.wait_job(
+      id,
+      [](const nlohmann::json& j) {
+        return j["status"] == "ready" && !j["message"].get<std::string>().empty();
+      },
+      std::chrono::seconds(60));
 }
 
 }  // namespace zipfab::test

@@ -15,8 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
-
 struct Hostile {
   std::string line;
   int code;

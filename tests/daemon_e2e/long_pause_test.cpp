@@ -16,7 +16,6 @@ namespace {
 
 using nlohmann::json;
 
-const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
 constexpr double kTimeScale = 0.001;  // an hour of simulated time: 3.6 real seconds
 constexpr double kHour_s = 3600;
 constexpr double kBedC = 85;  // PETG's bed; its hotend standby (190 °C) is hot enough for

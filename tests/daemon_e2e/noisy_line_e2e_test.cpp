@@ -14,7 +14,6 @@ namespace {
 using nlohmann::json;
 
 const std::string kShortBar = source_path("tests/daemon_e2e/data/short-bar.yaml").string();
-const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
 
 // A simulated small-bed printer with window auto; `sim` is the simulator's options.
 std::string auto_window_printer(const std::string& sim) {

@@ -14,10 +14,6 @@ namespace {
 
 using nlohmann::json;
 
-const std::string kTwoPlates = source_path("tests/daemon_e2e/data/two-plates.yaml").string();
-const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
-const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
-
 TEST(DaemonEndToEnd, AMissingUsbPrinterKeepsTheJobWaitingNamingTheSerialNumber) {
   DaemonFixture daemon("usb-missing",
                        "  - name: mk4\n"
@@ -26,12 +22,7 @@ TEST(DaemonEndToEnd, AMissingUsbPrinterKeepsTheJobWaitingNamingTheSerialNumber) 
                        "    material: pla\n");
   daemon.start();
   const long long id = submit(daemon, kArc + " --printer mk4");
-  auto job = daemon.wait_job(
-      id,
-      [](const json& j) {
-        return j["status"] == "ready" && !j["message"].get<std::string>().empty();
-      },
-      std::chrono::seconds(60));
+  auto job = wait_until_waiting(daemon, id);
   EXPECT_NE(job["message"].get<std::string>().find("ZIPFAB-NO-SUCH-SERIAL"), std::string::npos)
       << job["message"];
   auto status = daemon.call("printer.status", {{"printer", "mk4"}});
@@ -95,12 +86,7 @@ TEST(DaemonEndToEnd, AJobWaitsForAnUnpluggedPrinterAndStartsWhenItAppears) {
                            "    window: ping-pong\n");
   daemon.start();
   const long long id = submit(daemon, kArc + " --printer mk4");
-  auto job = daemon.wait_job(
-      id,
-      [](const json& j) {
-        return j["status"] == "ready" && !j["message"].get<std::string>().empty();
-      },
-      std::chrono::seconds(60));
+  auto job = wait_until_waiting(daemon, id);
   const auto message = job["message"].get<std::string>();
   EXPECT_NE(message.find(port.string()), std::string::npos) << message;
   EXPECT_NE(message.find("offline"), std::string::npos) << message;

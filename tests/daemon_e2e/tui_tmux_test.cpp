@@ -8,14 +8,13 @@
 #include <thread>
 
 #include "tests/daemon_e2e/daemon_fixture.hpp"
+#include "tests/daemon_e2e/e2e_support.hpp"
 
 namespace zipfab::test {
 namespace {
 
 using nlohmann::json;
 using namespace std::chrono_literals;
-
-const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").string();
 
 std::string shell_quoted(const std::string& text) {
   std::string out = "'";
