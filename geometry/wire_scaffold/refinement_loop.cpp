@@ -1,0 +1,171 @@
+#include "geometry/wire_scaffold/refinement_loop.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <tuple>
+#include <utility>
+
+#include "core/input_error.hpp"
+#include "geometry/wire_scaffold/refinement.hpp"
+
+namespace zipfab::geometry::wire_scaffold {
+
+namespace {
+
+// Added members never soften a frame and a collinear split is exact (Euler–Bernoulli elements
+// carry end loads exactly), so a compliance above the old one by more than round-off is a
+// defect in the candidate, not a trade-off.
+constexpr double kComplianceTolerance = 1e-9;
+constexpr double kStressTieQuantum_MPa = 1e-6;
+
+int max_stress_node(const FrameSolution& solution) {
+  const auto& S = solution.node_stress_MPa;
+  return static_cast<int>(std::max_element(S.begin(), S.end()) - S.begin());
+}
+
+double max_stress_MPa(const FrameSolution& solution) {
+  const auto& S = solution.node_stress_MPa;
+  return S.empty() ? 0 : *std::max_element(S.begin(), S.end());
+}
+
+double average_stress_MPa(const FrameSolution& solution) {
+  const auto& S = solution.node_stress_MPa;
+  return S.empty() ? 0 : std::accumulate(S.begin(), S.end(), 0.0) / static_cast<double>(S.size());
+}
+
+void check_arguments(double yield_MPa, int max_iterations, const std::string& where) {
+  if (!(std::isfinite(yield_MPa) && yield_MPa > 0))
+    throw InputError(
+        fmt::format("{}: the yield stress must be positive, got {} MPa", where, yield_MPa));
+  if (max_iterations < 0)
+    throw InputError(fmt::format("{}: the refinement iteration limit must be 0 or more, got {}",
+                                 where, max_iterations));
+}
+
+// A candidate solved in full. This is spec 001's "ssa: false" reference: subsection analysis
+// (solving only the region around the triangle) is left out, as a full solve of a scaffold of a
+// few hundred nodes takes milliseconds.
+struct Evaluated {
+  CandidateResult result;
+  const Candidate* candidate = nullptr;
+  FrameSolution solution;
+};
+
+Evaluated evaluate(const Candidate& candidate, double compliance_before_Nmm,
+                   const std::string& where) {
+  Evaluated evaluated{{}, &candidate, FrameSolver::solve(candidate.model, where)};
+  CandidateResult& r = evaluated.result;
+  r.type = candidate.type;
+  r.i = candidate.i;
+  r.j = candidate.j;
+  r.k = candidate.k;
+  r.average_stress_MPa = average_stress_MPa(evaluated.solution);
+  r.max_stress_MPa = max_stress_MPa(evaluated.solution);
+  r.added_length_mm = candidate.added_length_mm;
+  r.compliance_Nmm = evaluated.solution.compliance_Nmm;
+  r.raises_compliance =
+      r.compliance_Nmm >
+      compliance_before_Nmm + kComplianceTolerance * std::abs(compliance_before_Nmm);
+  return evaluated;
+}
+
+auto rank_key(const CandidateResult& r) {
+  return std::make_tuple(std::llround(r.average_stress_MPa / kStressTieQuantum_MPa),
+                         r.added_length_mm, r.type, r.i, r.j, r.k);
+}
+
+struct Current {
+  FrameModel model;
+  FrameSolution solution;
+};
+
+// One step at the highest-stress node; the model and solution move on when a candidate is
+// accepted. Returns whether one was.
+bool step(Current& current, const ScaffoldRules& rules, const std::string& where,
+          RefinementStep& record) {
+  record.node = max_stress_node(current.solution);
+  record.max_stress_before_MPa = max_stress_MPa(current.solution);
+  record.compliance_before_Nmm = current.solution.compliance_Nmm;
+  record.max_stress_after_MPa = record.max_stress_before_MPa;
+  record.compliance_after_Nmm = record.compliance_before_Nmm;
+  const std::vector<Candidate> candidates =
+      candidates_at(current.model, current.solution, record.node, rules);
+  std::vector<Evaluated> evaluated;
+  for (const Candidate& candidate : candidates)
+    evaluated.push_back(evaluate(candidate, record.compliance_before_Nmm, where));
+  std::stable_sort(evaluated.begin(), evaluated.end(), [](const Evaluated& a, const Evaluated& b) {
+    return rank_key(a.result) < rank_key(b.result);
+  });
+  for (const Evaluated& e : evaluated) record.candidates.push_back(e.result);
+  record.chosen = first_acceptable(record.candidates);
+  record.compliance_rejections =
+      record.chosen >= 0 ? record.chosen : static_cast<int>(record.candidates.size());
+  if (record.chosen < 0) return false;
+  Evaluated& chosen = evaluated[record.chosen];
+  record.max_stress_after_MPa = chosen.result.max_stress_MPa;
+  record.compliance_after_Nmm = chosen.result.compliance_Nmm;
+  current.model = chosen.candidate->model;
+  current.solution = std::move(chosen.solution);
+  return true;
+}
+
+}  // namespace
+
+const char* to_string(StopReason reason) {
+  switch (reason) {
+    case StopReason::below_yield:
+      return "below yield";
+    case StopReason::no_candidate_keeps_rules:
+      return "no candidate keeps the rules";
+    case StopReason::iteration_limit:
+      return "iteration limit";
+  }
+  return "?";
+}
+
+void rank_candidates(std::vector<CandidateResult>& candidates) {
+  std::stable_sort(
+      candidates.begin(), candidates.end(),
+      [](const CandidateResult& a, const CandidateResult& b) { return rank_key(a) < rank_key(b); });
+}
+
+int first_acceptable(const std::vector<CandidateResult>& ranked) {
+  for (std::size_t n = 0; n < ranked.size(); ++n)
+    if (!ranked[n].raises_compliance) return static_cast<int>(n);
+  return -1;
+}
+
+RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
+                        int max_iterations, const std::string& where) {
+  check_arguments(yield_MPa, max_iterations, where);
+  require_rules(model, rules, where);
+  Current current{std::move(model), {}};
+  current.solution = FrameSolver::solve(current.model, where);
+  RefinementReport report;
+  report.max_stress_before_MPa = max_stress_MPa(current.solution);
+  report.stop = StopReason::below_yield;
+  while (max_stress_MPa(current.solution) > yield_MPa) {
+    if (static_cast<int>(report.steps.size()) >= max_iterations) {
+      report.stop = StopReason::iteration_limit;
+      break;
+    }
+    RefinementStep& record = report.steps.emplace_back();
+    const bool accepted = step(current, rules, where, record);
+    report.compliance_rejections += record.compliance_rejections;
+    if (!accepted) {
+      // Every candidate broke the rules (or, against the theory, raised the compliance).
+      report.stop = StopReason::no_candidate_keeps_rules;
+      report.stuck_node = record.node;
+      break;
+    }
+  }
+  report.max_stress_after_MPa = max_stress_MPa(current.solution);
+  report.model = std::move(current.model);
+  report.solution = std::move(current.solution);
+  return report;
+}
+
+}  // namespace zipfab::geometry::wire_scaffold
