@@ -15,19 +15,16 @@
 #include "geometry/vec3_ops.hpp"
 #include "geometry/wire_scaffold/refinement_loop.hpp"
 #include "geometry/wire_scaffold/scaffold_rules.hpp"
+#include "tests/geometry/wire_scaffold/scaffold_test_models.hpp"
 
 namespace zipfab::geometry::wire_scaffold {
 namespace {
 
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using namespace test;
 
 constexpr double kYield_MPa = 250;
-
-// Steel, 3.175 mm (1/8 in) rods, as in the spec's cube.
-RodSection steel_3175() {
-  return {3.175, 200000, 79300};
-}
 
 std::vector<std::string> texts(const std::vector<RuleViolation>& violations) {
   std::vector<std::string> out;
@@ -70,34 +67,6 @@ Candidate candidate(const FrameModel& model, int type) {
   const std::optional<Candidate> made = make_candidate(model, kTriangleStress_MPa, type, 0, 1, 2);
   EXPECT_TRUE(made.has_value());
   return made.value_or(Candidate{});
-}
-
-// A square frame of side `side_mm` in the XZ plane, feet 0, 1 fixed, top 2 (above 1), 3 (above
-// 0); pushed sideways at 3.
-FrameModel square_portal(double side_mm, double push_N) {
-  FrameModel model;
-  model.nodes_mm = {{0, 0, 0}, {side_mm, 0, 0}, {side_mm, 0, side_mm}, {0, 0, side_mm}};
-  model.rods = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
-  model.section = steel_3175();
-  model.supports = {{0, Support::fixed}, {1, Support::fixed}};
-  model.loads = {{3, {push_N, 0, 0}}};
-  return model;
-}
-
-// The 2×2×2 lattice of side `side_mm` (node = x + 2y + 4z) with the 6 face diagonals of
-// frame_solver_test (what auto-scaffolding a cube gives: its triangulated faces); the bottom 4
-// pinned and `top_load` on each of the top 4.
-FrameModel cube(double side_mm, const Vec3& top_load_N) {
-  FrameModel model;
-  for (int z = 0; z < 2; ++z)
-    for (int y = 0; y < 2; ++y)
-      for (int x = 0; x < 2; ++x) model.nodes_mm.push_back({side_mm * x, side_mm * y, side_mm * z});
-  model.rods = {{0, 1}, {2, 3}, {4, 5}, {6, 7}, {0, 2}, {1, 3}, {4, 6}, {5, 7}, {0, 4},
-                {1, 5}, {2, 6}, {3, 7}, {0, 3}, {4, 7}, {0, 5}, {2, 7}, {0, 6}, {1, 7}};
-  model.section = steel_3175();
-  for (int node = 0; node < 4; ++node) model.supports.push_back({node, Support::pinned});
-  for (int node = 4; node < 8; ++node) model.loads.push_back({node, top_load_N});
-  return model;
 }
 
 std::string error_message(const std::function<void()>& action) {
