@@ -263,16 +263,20 @@ RodEndForces end_forces(const Vector12& local_forces, int first) {
 void fill_rod_results(const FrameModel& model, const std::vector<RodElement>& elements,
                       const Eigen::VectorXd& u, FrameSolution& solution) {
   solution.rod_end_forces.reserve(elements.size());
+  solution.rod_stress_MPa.reserve(elements.size());
   solution.node_stress_MPa.assign(model.nodes_mm.size(), 0);
   for (const RodElement& element : elements) {
     const Vector12 local_forces =
         element.local_stiffness * (element.to_local * element_displacements(element, u));
     const RodForces forces{end_forces(local_forces, 0), end_forces(local_forces, kDofsPerNode)};
     solution.rod_end_forces.push_back(forces);
+    const double at_start_MPa = von_mises_MPa(forces.start, model.section);
+    const double at_end_MPa = von_mises_MPa(forces.end, model.section);
+    solution.rod_stress_MPa.push_back(std::max(at_start_MPa, at_end_MPa));
     double& start_stress = solution.node_stress_MPa[element.start_node];
     double& end_stress = solution.node_stress_MPa[element.end_node];
-    start_stress = std::max(start_stress, von_mises_MPa(forces.start, model.section));
-    end_stress = std::max(end_stress, von_mises_MPa(forces.end, model.section));
+    start_stress = std::max(start_stress, at_start_MPa);
+    end_stress = std::max(end_stress, at_end_MPa);
   }
 }
 
