@@ -6,4 +6,4 @@ target_link_libraries(zipfab_profiles PUBLIC zipfab_core yaml-cpp fmt::fmt spdlo
 target_compile_definitions(zipfab_profiles PRIVATE
   ZIPFAB_SOURCE_PROFILE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   ZIPFAB_INSTALLED_PROFILE_DIR="${CMAKE_INSTALL_PREFIX}/share/zipfab/profiles")
-install(DIRECTORY printers materials meshes DESTINATION share/zipfab/profiles)
+install(DIRECTORY printers materials meshes rods DESTINATION share/zipfab/profiles)
