@@ -47,7 +47,7 @@ void check_rods(const FrameModel& model, const std::string& where) {
 
 void check_supports_and_loads(const FrameModel& model, const std::string& where) {
   const std::size_t node_count = model.nodes_mm.size();
-  if (model.supports.empty())
+  if (model.supports.empty() && model.prescribed.empty())
     throw InputError(fmt::format(
         "{}: the scaffold has no supports (pin or fix at least one node, e.g. the ground nodes)",
         where));
@@ -56,6 +56,19 @@ void check_supports_and_loads(const FrameModel& model, const std::string& where)
     if (!has_node(node, node_count))
       throw InputError(fmt::format("{}: support {} is on node {}, but {}", where, i, node,
                                    node_range(node_count)));
+  }
+  for (std::size_t i = 0; i < model.prescribed.size(); ++i) {
+    const int node = model.prescribed[i].node;
+    if (!has_node(node, node_count))
+      throw InputError(fmt::format("{}: prescribed node {} is node {}, but {}", where, i, node,
+                                   node_range(node_count)));
+    for (double value : model.prescribed[i].displacement)
+      if (!std::isfinite(value))
+        throw InputError(
+            fmt::format("{}: prescribed node {} has a non-finite displacement", where, node));
+    for (const auto& [supported, support] : model.supports)
+      if (supported == node)
+        throw InputError(fmt::format("{}: node {} is both supported and prescribed", where, node));
   }
   for (std::size_t i = 0; i < model.loads.size(); ++i) {
     const PointLoad& load = model.loads[i];

@@ -2,6 +2,7 @@
 // all) rigidly joined at printed connectors (the nodes), ground supports and point loads.
 #pragma once
 
+#include <array>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -36,16 +37,25 @@ struct PointLoad {
   Vec3 force_N;
 };
 
+// A node held at a given displacement (mm) and rotation (rad), all six DOFs: the boundary of a
+// sub-model cut out of a solved scaffold (SubsectionAnalysis).
+struct PrescribedNode {
+  int node = 0;
+  std::array<double, 6> displacement{};  // ux uy uz rx ry rz, global axes
+};
+
 struct FrameModel {
   std::vector<Vec3> nodes_mm;
   std::vector<std::pair<int, int>> rods;  // node indices; a rod's local x runs first -> second
   RodSection section;
   std::vector<std::pair<int, Support>> supports;  // node, kind
   std::vector<PointLoad> loads;
+  std::vector<PrescribedNode> prescribed;  // none in a design's scaffold
 
   // Throws zipfab::InputError naming the first bad item, each message starting with `where`
   // (the design file): rods with a bad or repeated node or zero length, supports and loads on
-  // nodes that do not exist, non-finite values, a non-positive diameter, E or G, no supports.
+  // nodes that do not exist, non-finite values, a non-positive diameter, E or G, no supports
+  // (nor prescribed nodes), a node both supported and prescribed.
   void validate(const std::string& where) const;
 };
 

@@ -160,6 +160,8 @@ FreeDofs free_dofs(const FrameModel& model, int dof_count) {
     const int held_count = support == Support::fixed ? 6 : 3;
     for (int i = 0; i < held_count; ++i) held[kDofsPerNode * node + i] = true;
   }
+  for (const PrescribedNode& prescribed : model.prescribed)
+    for (int i = 0; i < kDofsPerNode; ++i) held[kDofsPerNode * prescribed.node + i] = true;
   FreeDofs free;
   free.free_index.assign(dof_count, -1);
   for (int dof = 0; dof < dof_count; ++dof) {
@@ -273,6 +275,7 @@ void fill_rod_results(const FrameModel& model, const std::vector<RodElement>& el
     const double at_start_MPa = von_mises_MPa(forces.start, model.section);
     const double at_end_MPa = von_mises_MPa(forces.end, model.section);
     solution.rod_stress_MPa.push_back(std::max(at_start_MPa, at_end_MPa));
+    solution.rod_end_stress_MPa.push_back({at_start_MPa, at_end_MPa});
     double& start_stress = solution.node_stress_MPa[element.start_node];
     double& end_stress = solution.node_stress_MPa[element.end_node];
     start_stress = std::max(start_stress, at_start_MPa);
@@ -312,8 +315,13 @@ FrameSolution FrameSolver::solve(const FrameModel& model, const std::string& whe
   FrameSolution solution;
   solution.dof_count = static_cast<std::size_t>(dof_count);
   solution.free_dof_count = free.dofs.size();
-  const Eigen::VectorXd u =
-      free.dofs.empty() ? Eigen::VectorXd::Zero(dof_count) : solve_free(stiffness, f, free, where);
+  // Held DOFs: zero at the supports, the given values at prescribed nodes; what holding them
+  // costs the free DOFs moves to the right-hand side.
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(dof_count);
+  for (const PrescribedNode& prescribed : model.prescribed)
+    for (int i = 0; i < kDofsPerNode; ++i)
+      u[kDofsPerNode * prescribed.node + i] = prescribed.displacement[i];
+  if (!free.dofs.empty()) u += solve_free(stiffness, f - stiffness * u, free, where);
   fill_node_results(stiffness, f, free, u, solution);
   fill_rod_results(model, elements, u, solution);
   return solution;

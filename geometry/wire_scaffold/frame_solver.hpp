@@ -41,9 +41,10 @@ struct FrameSolution {
   std::vector<std::array<double, 6>> reaction;
   std::vector<RodForces> rod_end_forces;  // per rod
   std::vector<double> rod_stress_MPa;     // von Mises, the larger of the rod's two ends
-  std::vector<double> node_stress_MPa;    // von Mises, the maximum over the rod ends at the node
-  double max_displacement_mm = 0;         // the largest node translation
-  double compliance_Nmm = 0;              // fᵀu, twice the strain energy
+  std::vector<std::array<double, 2>> rod_end_stress_MPa;  // von Mises at its first, second end
+  std::vector<double> node_stress_MPa;  // von Mises, the maximum over the rod ends at the node
+  double max_displacement_mm = 0;       // the largest node translation
+  double compliance_Nmm = 0;            // fᵀu, twice the strain energy
 };
 
 class FrameSolver {
