@@ -43,15 +43,6 @@ double angle_deg(const Vec3& a, const Vec3& b) {
   return std::atan2(norm(cross(a, b)), dot(a, b)) * 180 / std::numbers::pi;
 }
 
-void check_rules(const FrameModel& model, const ScaffoldRules& rules, const std::string& where) {
-  rules.validate(where);
-  const std::vector<RuleViolation> violations = rule_violations(model, rules);
-  if (violations.empty()) return;
-  const std::string more =
-      violations.size() > 1 ? fmt::format(" (and {} more)", violations.size() - 1) : "";
-  throw InputError(fmt::format("{}: {}{}", where, violations.front().what, more));
-}
-
 // ---- auto mode
 
 // A broken rule and the two nodes whose merging removes it.
@@ -349,7 +340,7 @@ FrameModel scaffold_auto(const TriangleMesh& mesh, std::size_t target_vertices,
                                    where, graph.nodes_mm.size(), defect->limit, defect->located));
     merge_nodes(graph, defect->node_a, defect->node_b);
   }
-  check_rules(graph, rules, where);
+  require_graph_rules(graph.nodes_mm, graph.rods, rules, where);
   return graph;
 }
 
@@ -388,7 +379,7 @@ FrameModel scaffold_sections(const TriangleMesh& mesh, const std::vector<Section
   // The rings' rods first, then the rungs from each section to the one before.
   for (int i = 1; i < static_cast<int>(sections.size()); ++i)
     for (int j = 0; j < n; ++j) graph.rods.emplace_back((i - 1) * n + j, i * n + j);
-  check_rules(graph, rules, where);
+  require_graph_rules(graph.nodes_mm, graph.rods, rules, where);
   return graph;
 }
 
@@ -418,7 +409,7 @@ FrameModel scaffold_explicit(const std::vector<Vec3>& nodes_mm,
   FrameModel graph;
   graph.nodes_mm = nodes_mm;
   graph.rods = edges;
-  check_rules(graph, rules, where);
+  require_graph_rules(graph.nodes_mm, graph.rods, rules, where);
   return graph;
 }
 

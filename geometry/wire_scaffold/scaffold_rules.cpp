@@ -152,8 +152,14 @@ std::vector<RuleViolation> rule_violations(const FrameModel& model, const Scaffo
 
 void require_rules(const FrameModel& model, const ScaffoldRules& rules, const std::string& where) {
   model.validate(where);
+  require_graph_rules(model.nodes_mm, model.rods, rules, where);
+}
+
+void require_graph_rules(const std::vector<Vec3>& nodes_mm,
+                         const std::vector<std::pair<int, int>>& rods, const ScaffoldRules& rules,
+                         const std::string& where) {
   rules.validate(where);
-  const std::vector<RuleViolation> violations = rule_violations(model, rules);
+  const std::vector<RuleViolation> violations = rule_violations(nodes_mm, rods, rules);
   if (violations.empty()) return;
   const std::string more =
       violations.size() > 1 ? fmt::format(" (and {} more)", violations.size() - 1) : "";

@@ -39,6 +39,10 @@ std::vector<RuleViolation> rule_violations(const FrameModel& model, const Scaffo
 // Validates the model and the rules, then throws zipfab::InputError "<where>: <the first
 // violation>" (with how many more there are) if the model breaks a rule.
 void require_rules(const FrameModel& model, const ScaffoldRules& rules, const std::string& where);
+// The same for a bare graph (a scaffold before its section, supports and loads are known).
+void require_graph_rules(const std::vector<Vec3>& nodes_mm,
+                         const std::vector<std::pair<int, int>>& rods, const ScaffoldRules& rules,
+                         const std::string& where);
 
 // Each rod from index `first_rod` on that comes closer than `clearance_mm` to another rod it
 // shares no node with: rods that cross or touch there, where no connector joins them. (Rods

@@ -14,12 +14,6 @@ namespace {
 
 using namespace test;
 
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t found = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++found;
-  return found;
-}
-
 TEST(AssemblyOrder, EveryRodOnceTheTreeFirstEachBringingANewConnector) {
   const FrameModel model = cube(150, {0, 0, -10});
   const AssemblyOrder order = assembly_order(model, "cube.yaml");
@@ -80,11 +74,11 @@ TEST(AssemblyOrder, StepsNameTheRodsCutLengthsAndFlagTheLoops) {
   const AssemblyOrder order = assembly_order(model, "cube.yaml");
   std::vector<double> cut_mm(model.rods.size(), 123.45);
   const std::string text = assembly_steps(order, model, cut_mm).render();
-  EXPECT_EQ(count(text, "**Closes a loop:**"), order.loop_rods());
-  EXPECT_EQ(count(text, "(cut to 123.5 mm)"), model.rods.size());
+  EXPECT_EQ(occurrences(text, "**Closes a loop:**"), order.loop_rods());
+  EXPECT_EQ(occurrences(text, "(cut to 123.5 mm)"), model.rods.size());
   EXPECT_NE(text.find("18 rods and 8 connectors"), std::string::npos) << text;
   const std::string without = assembly_steps(order, model, {}).render();
-  EXPECT_EQ(count(without, "cut to"), 0u);
+  EXPECT_EQ(occurrences(without, "cut to"), 0u);
 }
 
 }  // namespace

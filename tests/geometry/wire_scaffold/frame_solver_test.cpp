@@ -10,9 +10,12 @@
 
 #include "core/input_error.hpp"
 #include "geometry/vec3_ops.hpp"
+#include "tests/geometry/wire_scaffold/scaffold_test_models.hpp"
 
 namespace zipfab::geometry::wire_scaffold {
 namespace {
+
+using namespace test;
 
 using ::testing::HasSubstr;
 
@@ -62,16 +65,6 @@ FrameModel cantilever(const Vec3& direction, const Vec3& force_N) {
   model.supports = {{0, Support::fixed}};
   model.loads = {{1, force_N}};
   return model;
-}
-
-std::string error_message(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
 }
 
 std::string solve_error(const FrameModel& model) {

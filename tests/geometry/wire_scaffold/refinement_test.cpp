@@ -69,16 +69,6 @@ Candidate candidate(const FrameModel& model, int type) {
   return made.value_or(Candidate{});
 }
 
-std::string error_message(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "no InputError";
-  return "";
-}
-
 TEST(ScaffoldRules, ViolationsNameTheRodNodesAndAngle) {
   const double angle = 28.4 * std::numbers::pi / 180;
   FrameModel model;

@@ -14,12 +14,6 @@ namespace {
 
 using namespace test;
 
-std::size_t count(const std::string& text, const std::string& what) {
-  std::size_t found = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++found;
-  return found;
-}
-
 TEST(ScaffoldSvg, StressColoursRunFromBlueToRedAndPastYieldIsDark) {
   EXPECT_EQ(ScaffoldSvg::stress_colour(0), "#2850c8");
   EXPECT_EQ(ScaffoldSvg::stress_colour(1), "#d21e1e");
@@ -32,11 +26,11 @@ TEST(ScaffoldSvg, ThreeViewsOfEveryRodConnectorSupportAndLoad) {
   const FrameModel model = cube(150, {0, 0, -400});
   const FrameSolution solution = FrameSolver::solve(model, "cube.yaml");
   const std::string svg = ScaffoldSvg::render("cube", model, solution, 250);
-  EXPECT_EQ(count(svg, "<title>rod "), 3 * model.rods.size());
-  EXPECT_EQ(count(svg, "<circle "), 3 * model.nodes_mm.size());
-  EXPECT_EQ(count(svg, " l-7,12 h14 z"), 3 * model.supports.size());  // the support triangles
+  EXPECT_EQ(occurrences(svg, "<title>rod "), 3 * model.rods.size());
+  EXPECT_EQ(occurrences(svg, "<circle "), 3 * model.nodes_mm.size());
+  EXPECT_EQ(occurrences(svg, " l-7,12 h14 z"), 3 * model.supports.size());  // the support triangles
   // Downward loads: seen in the front and side views, end-on from the top.
-  EXPECT_EQ(count(svg, "marker-end=\"url(#arrow)\""), 2 * model.loads.size());
+  EXPECT_EQ(occurrences(svg, "marker-end=\"url(#arrow)\""), 2 * model.loads.size());
   EXPECT_NE(svg.find("8 connectors, 18 rods of 3.175 mm"), std::string::npos);
   EXPECT_EQ(svg.rfind("</svg>\n"), svg.size() - 7);
   // Each rod's colour is its own stress's.

@@ -1,7 +1,13 @@
-// The wire_scaffold tests' frames: the spec's 3.175 mm steel rod, a square portal pushed
-// sideways, and the 2×2×2 cube with its face diagonals.
+// The wire_scaffold tests' frames (the spec's 3.175 mm steel rod, a square portal pushed
+// sideways, the 2×2×2 cube with its face diagonals) and their small helpers.
 #pragma once
 
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+
+#include "core/input_error.hpp"
 #include "geometry/wire_scaffold/frame_model.hpp"
 
 namespace zipfab::geometry::wire_scaffold::test {
@@ -37,6 +43,24 @@ inline FrameModel cube(double side_mm, const Vec3& top_load_N) {
   for (int node = 0; node < 4; ++node) model.supports.push_back({node, Support::pinned});
   for (int node = 4; node < 8; ++node) model.loads.push_back({node, top_load_N});
   return model;
+}
+
+// The message of the InputError `action` throws; a test failure when it throws none.
+inline std::string error_message(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  ADD_FAILURE() << "no InputError";
+  return "";
+}
+
+// How often `what` occurs in `text`.
+inline std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t found = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++found;
+  return found;
 }
 
 }  // namespace zipfab::geometry::wire_scaffold::test
