@@ -49,8 +49,7 @@ void Streamer::check_timers(Clock::time_point now) {
     }
   }
   if (phases_.paused() && !stalled_ && idle() && now >= next_watch_) watch_pause(now);
-  if (phases_.streaming() && !stalled_ && now >= next_temperature_poll_)
-    poll_temperatures(now);
+  if (phases_.streaming() && !stalled_ && now >= next_temperature_poll_) poll_temperatures(now);
 }
 
 // Printing on a firmware without auto-report: an M105 every printing_poll_s, as an ordinary
