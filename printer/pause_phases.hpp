@@ -63,8 +63,8 @@ struct PhaseStep {
 
 // What the streamer knows of the printer when the phases advance (the printer is idle).
 struct PrinterFacts {
-  const MotionModes& modes;         // of every command sent
-  TemperatureTracker temperatures;  // the last report (a copy taken under the streamer's lock)
+  const MotionModes& modes;                // of every command sent
+  const TemperatureTracker& temperatures;  // the last report and the targets sent
   std::uint64_t last_acked_file_line = 0;
   bool file_finished = false;  // every command of the file was sent
 };

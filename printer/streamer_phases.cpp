@@ -61,8 +61,9 @@ void Streamer::begin_pause(PauseReason reason, int layer, double marker_z,
   apply(phases_.begin_pause(reason, layer, marker_z, marker_file_line));
 }
 
+// Read on the streamer's thread, the only one that writes them: no lock and no copy (this runs
+// on every idle turn of the loop); the lock is for snapshot() and temperatures() elsewhere.
 PrinterFacts Streamer::printer_facts() const {
-  std::lock_guard lock(mutex_);
   return PrinterFacts{modes_, temps_, job_.last_acked_file_line, source_done_ && !lookahead_};
 }
 
