@@ -10,9 +10,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
-#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
-#include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
@@ -29,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "geometry/cgal/mesh_solid.hpp"
 #include "geometry/vec3_ops.hpp"
 
 namespace zipfab::geometry {
@@ -45,9 +44,6 @@ using Point = Kernel::Point_3;
 using Surface = CGAL::Surface_mesh<Point>;
 namespace pmp = CGAL::Polygon_mesh_processing;
 using wire_scaffold::ConnectorSpec;
-// The result in doubles, checked once more after rounding.
-using RoundedSurface =
-    CGAL::Surface_mesh<CGAL::Exact_predicates_inexact_constructions_kernel::Point_3>;
 
 // Builds tried, each with the parts' facets turned differently, before giving up.
 constexpr int kAttempts = 4;
@@ -315,7 +311,8 @@ Surface exact_connector(const ConnectorSpec& spec, const ConnectorBuildOptions& 
   return solid;
 }
 
-// The exact solid in doubles, or nothing if rounding merged two points or made two facets cross.
+// The exact solid in doubles, or nothing if rounding merged two points or left it no longer a
+// solid (two facets crossing): MeshSolid's check, as every part of a design gets.
 std::optional<TriangleMesh> rounded_solid(const Surface& exact) {
   TriangleMesh mesh = to_triangle_mesh(exact);
   std::vector<std::array<double, 3>> points;
@@ -323,13 +320,7 @@ std::optional<TriangleMesh> rounded_solid(const Surface& exact) {
   for (const Vec3& v : mesh.vertices()) points.push_back({v.x, v.y, v.z});
   std::sort(points.begin(), points.end());
   if (std::adjacent_find(points.begin(), points.end()) != points.end()) return std::nullopt;
-  RoundedSurface rounded;
-  std::vector<RoundedSurface::Vertex_index> vertices;
-  vertices.reserve(mesh.vertex_count());
-  for (const Vec3& v : mesh.vertices()) vertices.push_back(rounded.add_vertex({v.x, v.y, v.z}));
-  for (const Triangle& t : mesh.triangles())
-    rounded.add_face(vertices[t[0]], vertices[t[1]], vertices[t[2]]);
-  if (pmp::does_self_intersect(rounded)) return std::nullopt;
+  if (!MeshSolid::inspect(mesh).bounds_volume) return std::nullopt;
   return mesh;
 }
 
