@@ -123,6 +123,7 @@ json FeaReport::of(const RefinementReport& report, double yield_MPa) {
           {"solution", solution_json(report.model, report.solution)},
           {"refinement",
            {{"stop", to_string(report.stop)},
+            {"rank", to_string(report.rank)},
             {"stuck_node", report.stuck_node < 0 ? json(nullptr) : json(report.stuck_node)},
             {"max_stress_before_MPa", report.max_stress_before_MPa},
             {"max_stress_after_MPa", report.max_stress_after_MPa},

@@ -72,9 +72,10 @@ Evaluated evaluate(const Candidate& candidate, double compliance_before_Nmm,
   return evaluated;
 }
 
-auto rank_key(const CandidateResult& r) {
-  return std::make_tuple(std::llround(r.average_stress_MPa / kStressTieQuantum_MPa),
-                         r.added_length_mm, r.type, r.i, r.j, r.k);
+auto rank_key(const CandidateResult& r, RankBy rank) {
+  const auto quantised = [](double stress) { return std::llround(stress / kStressTieQuantum_MPa); };
+  return std::make_tuple(rank == RankBy::max_stress ? quantised(r.max_stress_MPa) : 0,
+                         quantised(r.average_stress_MPa), r.added_length_mm, r.type, r.i, r.j, r.k);
 }
 
 struct Current {
@@ -84,7 +85,7 @@ struct Current {
 
 // One step at the highest-stress node; the model and solution move on when a candidate is
 // accepted. Returns whether one was.
-bool step(Current& current, const ScaffoldRules& rules, const std::string& where,
+bool step(Current& current, const ScaffoldRules& rules, RankBy rank, const std::string& where,
           RefinementStep& record) {
   record.node = max_stress_node(current.solution);
   record.max_stress_before_MPa = max_stress_MPa(current.solution);
@@ -96,9 +97,10 @@ bool step(Current& current, const ScaffoldRules& rules, const std::string& where
   std::vector<Evaluated> evaluated;
   for (const Candidate& candidate : candidates)
     evaluated.push_back(evaluate(candidate, record.compliance_before_Nmm, where));
-  std::stable_sort(evaluated.begin(), evaluated.end(), [](const Evaluated& a, const Evaluated& b) {
-    return rank_key(a.result) < rank_key(b.result);
-  });
+  std::stable_sort(evaluated.begin(), evaluated.end(),
+                   [rank](const Evaluated& a, const Evaluated& b) {
+                     return rank_key(a.result, rank) < rank_key(b.result, rank);
+                   });
   for (const Evaluated& e : evaluated) record.candidates.push_back(e.result);
   record.chosen = first_acceptable(record.candidates);
   record.compliance_rejections =
@@ -126,10 +128,15 @@ const char* to_string(StopReason reason) {
   return "?";
 }
 
-void rank_candidates(std::vector<CandidateResult>& candidates) {
-  std::stable_sort(
-      candidates.begin(), candidates.end(),
-      [](const CandidateResult& a, const CandidateResult& b) { return rank_key(a) < rank_key(b); });
+const char* to_string(RankBy rank) {
+  return rank == RankBy::max_stress ? "max_stress" : "average_stress";
+}
+
+void rank_candidates(std::vector<CandidateResult>& candidates, RankBy rank) {
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [rank](const CandidateResult& a, const CandidateResult& b) {
+                     return rank_key(a, rank) < rank_key(b, rank);
+                   });
 }
 
 int first_acceptable(const std::vector<CandidateResult>& ranked) {
@@ -139,12 +146,13 @@ int first_acceptable(const std::vector<CandidateResult>& ranked) {
 }
 
 RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
-                        int max_iterations, const std::string& where) {
+                        int max_iterations, const std::string& where, RankBy rank) {
   check_arguments(yield_MPa, max_iterations, where);
   require_rules(model, rules, where);
   Current current{std::move(model), {}};
   current.solution = FrameSolver::solve(current.model, where);
   RefinementReport report;
+  report.rank = rank;
   report.max_stress_before_MPa = max_stress_MPa(current.solution);
   report.stop = StopReason::below_yield;
   while (max_stress_MPa(current.solution) > yield_MPa) {
@@ -153,7 +161,7 @@ RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules&
       break;
     }
     RefinementStep& record = report.steps.emplace_back();
-    const bool accepted = step(current, rules, where, record);
+    const bool accepted = step(current, rules, rank, where, record);
     report.compliance_rejections += record.compliance_rejections;
     if (!accepted) {
       // Every candidate broke the rules (or, against the theory, raised the compliance).

@@ -34,6 +34,14 @@ struct RefinementStep {
   double compliance_after_Nmm = 0;
 };
 
+// What ranks a step's candidates: the paper's average nodal stress (over all nodes, the new ones
+// too), or the maximum nodal stress, which is what the loop must bring under yield (the average
+// favours candidates that add many lightly loaded nodes, and can raise the maximum).
+enum class RankBy { average_stress, max_stress };
+
+// "average_stress", "max_stress".
+const char* to_string(RankBy rank);
+
 enum class StopReason { below_yield, no_candidate_keeps_rules, iteration_limit };
 
 // "below yield", "no candidate keeps the rules", "iteration limit".
@@ -44,15 +52,18 @@ struct RefinementReport {
   StopReason stop = StopReason::below_yield;
   int stuck_node = -1;            // the node no candidate could refine (that stop only)
   int compliance_rejections = 0;  // over all steps
+  RankBy rank = RankBy::average_stress;
   double max_stress_before_MPa = 0;
   double max_stress_after_MPa = 0;
   FrameModel model;  // the final scaffold and its solution
   FrameSolution solution;
 };
 
-// Ascending average stress; averages within 1e-6 MPa (1 Pa, far above round-off and far below
-// any stress that matters) tie and go by added length ascending, then type and triangle.
-void rank_candidates(std::vector<CandidateResult>& candidates);
+// Ascending average stress (by RankBy::max_stress: ascending maximum stress, then average);
+// stresses within 1e-6 MPa (1 Pa, far above round-off and far below any stress that matters)
+// tie and go by added length ascending, then type and triangle.
+void rank_candidates(std::vector<CandidateResult>& candidates,
+                     RankBy rank = RankBy::average_stress);
 
 // The index of the first ranked candidate that does not raise the compliance; −1 if none.
 int first_acceptable(const std::vector<CandidateResult>& ranked);
@@ -64,6 +75,7 @@ int first_acceptable(const std::vector<CandidateResult>& ranked);
 // rules". Throws zipfab::InputError "<where>: ..." for a model or rules that fail validation, a
 // model that already breaks the rules, a non-positive yield or negative max_iterations.
 RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
-                        int max_iterations, const std::string& where);
+                        int max_iterations, const std::string& where,
+                        RankBy rank = RankBy::average_stress);
 
 }  // namespace zipfab::geometry::wire_scaffold

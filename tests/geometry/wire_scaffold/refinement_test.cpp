@@ -314,6 +314,22 @@ TEST(RefinementLoop, RankingIsByAverageStressThenAddedLength) {
   EXPECT_THAT(lengths, ElementsAre(900, 100, 200, 300));
 }
 
+TEST(RefinementLoop, RankingByMaxStressPutsTheLowestMaximumFirst) {
+  std::vector<CandidateResult> results(3);
+  results[0] = {1, 0, 1, 2, 50.0, 400, 300, 0, false};  // the lowest average, the highest max
+  results[1] = {2, 0, 1, 2, 90.0, 200, 100, 0, false};
+  results[2] = {3, 0, 1, 2, 80.0, 200, 200, 0, false};  // ties with [1] on max: average decides
+  rank_candidates(results, RankBy::max_stress);
+  std::vector<double> lengths;
+  for (const auto& r : results) lengths.push_back(r.added_length_mm);
+  EXPECT_THAT(lengths, ElementsAre(200, 100, 300));
+  rank_candidates(results);  // the paper's order
+  lengths.clear();
+  for (const auto& r : results) lengths.push_back(r.added_length_mm);
+  EXPECT_THAT(lengths, ElementsAre(300, 200, 100));
+  EXPECT_STREQ(to_string(RankBy::max_stress), "max_stress");
+}
+
 // Every step's candidates ranked, the choice the first that keeps the compliance, the
 // compliance never rising, and the figures chained from step to step.
 void expect_consistent_history(const RefinementReport& report) {
