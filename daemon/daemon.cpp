@@ -304,11 +304,14 @@ void Daemon::prepare(JobEntry& entry) {
   const long long id = entry.job.id;
   const auto kind = entry.job.kind;
   const auto input = entry.journal->input_dir() / entry.job.input;
+  const std::filesystem::path source_dir =
+      entry.job.source.empty() ? std::filesystem::path()
+                               : std::filesystem::path(entry.job.source).parent_path();
   const auto options = entry.job.options;
   const auto printer = *config_.printer(entry.job.printer);
   const auto dir = entry.journal->dir();
   auto cancelled = entry.cancelled;
-  post_work([this, id, kind, input, options, printer, dir, cancelled] {
+  post_work([this, id, kind, input, source_dir, options, printer, dir, cancelled] {
     if (*cancelled) return;
     post_contained(fmt::format("job {}: preparing", id), [this, id] {
       auto* queued = jobs_.find(id);
@@ -317,7 +320,7 @@ void Daemon::prepare(JobEntry& entry) {
     });
     std::string failure;
     try {
-      auto prepared = JobPreparer::prepare(kind, input, options, printer, dir);
+      auto prepared = JobPreparer::prepare(kind, input, options, printer, dir, source_dir);
       post_contained(fmt::format("job {}: prepared", id),
                      [this, id, prepared = std::move(prepared)]() mutable {
                        on_prepared(id, std::move(prepared));

@@ -136,6 +136,8 @@ void apply_submitted(Job& job, const EventView& e) {
     job.kind = *parsed;
   }
   take(e.event, "input", job.input);
+  if (auto source = e.event.find("source"); source != e.event.end() && source->is_string())
+    job.source = source->get<std::string>();
   take(e.event, "name", job.name);
   if (job.name.empty()) job.name = std::filesystem::path(job.input).stem().string();
   take(e.event, "options", job.options);

@@ -92,7 +92,10 @@ struct Job {
   std::string name;  // the input's stem unless given
   std::string printer;
   JobKind kind = JobKind::gcode;
-  std::string input;                                       // file name under input/
+  std::string input;  // file name under input/
+  // The path it was submitted from ("" when its content was sent): a design's relative file
+  // names (a scaffold's mesh) are found beside it, not beside its copy under input/.
+  std::string source;
   nlohmann::json options = nlohmann::json::object();       // {mesh, material, set[]}
   nlohmann::json submitted_by = nlohmann::json::object();  // peer credentials
   double submitted_at_unix_s = 0;

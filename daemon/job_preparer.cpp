@@ -55,9 +55,11 @@ PlateInfo plate_info(AtomicOutput& out, int number, const output::WrittenPlate& 
   return plate;
 }
 
-PreparedJob prepare_design(const std::filesystem::path& input, const nlohmann::json& options,
+PreparedJob prepare_design(const std::filesystem::path& input,
+                           const std::filesystem::path& source_dir, const nlohmann::json& options,
                            const PrinterConfig& printer, AtomicOutput& out) {
   geometry::DesignFile design = geometry::DesignFile::load(input.string());
+  if (!source_dir.empty()) design.set_base_dir(source_dir);
   // The plates are packed for the bed they are printed on: this printer's profile.
   design.apply_set("printer=" + printer.profile);
   if (auto material = option_text(options, "material"); !material.empty())
@@ -141,12 +143,13 @@ profiles::Settings JobPreparer::settings_for(const nlohmann::json& options,
 
 PreparedJob JobPreparer::prepare(JobKind kind, const std::filesystem::path& input,
                                  const nlohmann::json& options, const PrinterConfig& printer,
-                                 const std::filesystem::path& job_dir) {
+                                 const std::filesystem::path& job_dir,
+                                 const std::filesystem::path& source_dir) {
   AtomicOutput out(job_dir / "plates");
   PreparedJob prepared;
   switch (kind) {
     case JobKind::design:
-      prepared = prepare_design(input, options, printer, out);
+      prepared = prepare_design(input, source_dir, options, printer, out);
       break;
     case JobKind::stl:
       prepared = prepare_mesh(input, options, printer, out);

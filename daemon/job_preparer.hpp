@@ -26,10 +26,12 @@ class JobPreparer {
   // Writes <job_dir>/plates/ at once (one rename; nothing half-written on error): the plates
   // and a design's artifacts, their files named relative to job_dir. Throws InputError for
   // input the pipeline refuses (the message names the file, key or line), std::exception
-  // otherwise.
+  // otherwise. A design's relative file names are found in source_dir (where it was submitted
+  // from) when given, else beside `input`.
   static PreparedJob prepare(JobKind kind, const std::filesystem::path& input,
                              const nlohmann::json& options, const PrinterConfig& printer,
-                             const std::filesystem::path& job_dir);
+                             const std::filesystem::path& job_dir,
+                             const std::filesystem::path& source_dir = {});
 
   // The settings a plate was sliced with, rebuilt from its manifest (the streamer's park
   // position, temperatures and line limits): exact, whatever profiles changed since.

@@ -11,7 +11,7 @@ namespace zipfab::geometry {
 
 namespace {
 
-constexpr std::array<std::pair<ArtifactRole, std::string_view>, 8> kRoleNames{{
+constexpr std::array<std::pair<ArtifactRole, std::string_view>, 9> kRoleNames{{
     {ArtifactRole::cut_sheet, "cut-sheet"},
     {ArtifactRole::cut_list, "cut-list"},
     {ArtifactRole::bender_program, "bender-program"},
@@ -20,6 +20,7 @@ constexpr std::array<std::pair<ArtifactRole, std::string_view>, 8> kRoleNames{{
     {ArtifactRole::labels, "labels"},
     {ArtifactRole::layout, "layout"},
     {ArtifactRole::model, "model"},
+    {ArtifactRole::report, "report"},
 }};
 
 }  // namespace

@@ -19,10 +19,11 @@ enum class ArtifactRole {
   labels,          // stickers or tags to print on paper
   layout,          // where the prints lie on the bed (an SVG)
   model,           // the assembled shape (STL), to look at
+  report,          // an analysis to read or check (JSON: a scaffold's frame analysis)
 };
 
 // Wire strings: "cut-sheet", "cut-list", "bender-program", "assembly-steps", "figure", "labels",
-// "layout", "model".
+// "layout", "model", "report".
 std::string_view to_string(ArtifactRole role);
 std::optional<ArtifactRole> artifact_role_from(std::string_view text);
 

@@ -36,7 +36,9 @@ const std::vector<std::string>& DesignHeader::keys() {
 DesignFile DesignFile::load(const std::string& path, const DesignKindRegistry& kinds) {
   const auto text = read_text_file(path);
   if (!text) throw DesignError(fmt::format("{}: cannot read the design file", path));
-  return parse(*text, path, kinds);
+  DesignFile design = parse(*text, path, kinds);
+  design.header_.base_dir = std::filesystem::absolute(path).parent_path();
+  return design;
 }
 
 DesignFile DesignFile::parse(const std::string& text, const std::string& source,
@@ -54,6 +56,7 @@ DesignFile DesignFile::parse(const std::string& text, const std::string& source,
   DesignFile design;
   DesignHeader& header = design.header_;
   header.source = source;
+  header.base_dir = std::filesystem::current_path();
   if (auto node = reader.required("zipfab"); !node.IsScalar() || node.Scalar() != "1")
     reader.fail(node, "zipfab",
                 fmt::format("unsupported design file version '{}' (this zipfab reads 1)",
@@ -142,7 +145,7 @@ profiles::Settings DesignFile::settings(const profiles::ProfileLoader& loader) c
 }
 
 DesignBuild DesignFile::build(const profiles::ProfileLoader& loader) const {
-  return kind_->build(*this, settings(loader));
+  return kind_->build(*this, settings(loader), loader);
 }
 
 }  // namespace zipfab::geometry

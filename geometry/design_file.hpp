@@ -2,6 +2,7 @@
 // kind it names and that kind's body; --set and the profiles it loads.
 #pragma once
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -25,6 +26,10 @@ struct DesignHeader {
   std::string material;
   std::string mesh;
   std::vector<std::string> overrides;  // setting overrides "key=value": `set:` then --set
+  // Where the body's relative file names (a scaffold's mesh) are found: the design file's
+  // directory (load), the working directory (parse), or what the caller sets (zipfabd: the
+  // directory the design was submitted from, not its copy in the job's input/).
+  std::filesystem::path base_dir;
 
   static const std::vector<std::string>& keys();
 };
@@ -42,6 +47,7 @@ class DesignFile {
   // --set key=value: `name`, `printer`, `material`, `mesh`, a key of the kind's body, or else a
   // setting override. Re-validates; DesignError "--set key=value: why".
   void apply_set(const std::string& assignment);
+  void set_base_dir(std::filesystem::path dir) { header_.base_dir = std::move(dir); }
 
   // The header's profiles (each must exist) layered with its overrides; DesignError naming the
   // file and the key at fault.

@@ -8,6 +8,10 @@
 
 #include "geometry/design_build.hpp"
 
+namespace zipfab::profiles {
+class ProfileLoader;
+}
+
 namespace zipfab::geometry {
 
 class DesignFile;
@@ -47,9 +51,11 @@ class DesignKind {
   virtual std::unique_ptr<DesignBody> parse(const DesignReader& reader,
                                             const DesignHeader& header) const = 0;
   // The design's build. `settings` are the header's profiles and overrides (DesignFile::
-  // settings); each print takes them as they are or changes them. DesignError (or another
-  // InputError) for a design that cannot be made, naming the file and what is at fault.
-  virtual DesignBuild build(const DesignFile& design, const profiles::Settings& settings) const = 0;
+  // settings); each print takes them as they are or changes them. `loader` finds the kind's own
+  // profiles (a scaffold's rod material). DesignError (or another InputError) for a design that
+  // cannot be made, naming the file and what is at fault.
+  virtual DesignBuild build(const DesignFile& design, const profiles::Settings& settings,
+                            const profiles::ProfileLoader& loader) const = 0;
 };
 
 }  // namespace zipfab::geometry

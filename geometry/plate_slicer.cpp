@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "geometry/mesh_check.hpp"
 #include "geometry/slicer.hpp"
@@ -21,10 +22,20 @@ LayerStack PlateSlicer::slice(const std::vector<TriangleMesh>& parts,
       first = false;
       continue;
     }
-    if (stack.layers.size() != merged.layers.size())
+    // With a mesh pause every part must pause at the same layer, so their heights must match.
+    // Without one, parts of different heights share the layers they have in common (the same
+    // layer plan puts them at the same Z) and the tallest goes on alone.
+    if (embed && stack.layers.size() != merged.layers.size())
       throw MeshError(fmt::format("{} has {} layers, the plate {}", mesh.source(),
                                   stack.layers.size(), merged.layers.size()));
     for (std::size_t k = 0; k < stack.layers.size(); ++k) {
+      if (k == merged.layers.size()) {
+        merged.layers.push_back(std::move(stack.layers[k]));
+        continue;
+      }
+      if (std::abs(stack.layers[k].z - merged.layers[k].z) > 1e-6)
+        throw MeshError(fmt::format("{}: layer {} is at Z {} mm, the plate's at {} mm",
+                                    mesh.source(), k, stack.layers[k].z, merged.layers[k].z));
       auto& to = merged.layers[k].paths;
       auto& from = stack.layers[k].paths;
       to.insert(to.end(), std::make_move_iterator(from.begin()),

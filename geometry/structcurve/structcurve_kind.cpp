@@ -27,8 +27,8 @@ std::unique_ptr<DesignBody> StructCurveKind::parse(const DesignReader& reader,
   return std::make_unique<Design>(Design::parse(reader));
 }
 
-DesignBuild StructCurveKind::build(const DesignFile& design,
-                                   const profiles::Settings& settings) const {
+DesignBuild StructCurveKind::build(const DesignFile& design, const profiles::Settings& settings,
+                                   const profiles::ProfileLoader&) const {
   auto pipeline =
       std::make_shared<const DesignPipeline>(design.header(), design.body<Design>(), settings);
   DesignBuild build;

@@ -17,7 +17,8 @@ class StructCurveKind : public DesignKind {
                                     const DesignHeader& header) const override;
   // Prints: one per plate, the teeth with the mesh rules and one mesh pause. Artifacts: the
   // assembled shape (assembled.stl) and the plates' layout (layout.svg).
-  DesignBuild build(const DesignFile& design, const profiles::Settings& settings) const override;
+  DesignBuild build(const DesignFile& design, const profiles::Settings& settings,
+                    const profiles::ProfileLoader& loader) const override;
 };
 
 }  // namespace zipfab::geometry::structcurve

@@ -111,7 +111,8 @@ std::unique_ptr<DesignBody> BoxesKind::parse(const DesignReader& reader,
   return std::make_unique<BoxesDesign>(BoxesDesign::parse(reader));
 }
 
-DesignBuild BoxesKind::build(const DesignFile& design, const profiles::Settings& settings) const {
+DesignBuild BoxesKind::build(const DesignFile& design, const profiles::Settings& settings,
+                             const profiles::ProfileLoader&) const {
   const auto& boxes = design.body<BoxesDesign>();
   DesignBuild build;
   std::vector<int> placed_on(boxes.boxes.size(), 0);

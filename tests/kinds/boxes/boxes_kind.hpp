@@ -18,7 +18,8 @@ class BoxesKind : public geometry::DesignKind {
   std::unique_ptr<geometry::DesignBody> parse(const geometry::DesignReader& reader,
                                               const geometry::DesignHeader& header) const override;
   geometry::DesignBuild build(const geometry::DesignFile& design,
-                              const profiles::Settings& settings) const override;
+                              const profiles::Settings& settings,
+                              const profiles::ProfileLoader& loader) const override;
 };
 
 }  // namespace zipfab::test
