@@ -17,18 +17,6 @@ namespace {
 
 using nlohmann::json;
 
-std::string small_bed_printer(double time_scale = 0) {
-  return "  - name: sim1\n"
-         "    port: sim\n"
-         "    profile: " +
-         kSmallBed +
-         "\n"
-         "    material: pla\n"
-         "    window: ping-pong\n"
-         "    sim: {time_scale: " +
-         std::to_string(time_scale) + ", heat_time_scale: 0}\n";
-}
-
 TEST(DaemonEndToEnd, TwoPlateDesignRunsToDoneWithEveryPauseAndConfirmation) {
   DaemonFixture daemon("two-plates", small_bed_printer());
   daemon.start();

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/daemon_e2e/daemon_fixture.hpp"
+#include "tests/daemon_e2e/e2e_support.hpp"
 
 namespace zipfab::test {
 namespace {
@@ -74,6 +75,54 @@ TEST(DesignKindsEndToEnd, TheDaemonWritesWhatTheCliWritesAndListsTheArtifacts) {
   for (const char* name :
        {"plate-1.stl", "plate-1.gcode", "plate-1.manifest.json", "assembled.stl", "layout.svg"})
     EXPECT_EQ(read_text(cli_dir / name), read_text(dir / name)) << name;
+  daemon.call("job.cancel", {{"job", id}});
+}
+
+// A wire scaffold's job prints its connector plates one after another with the bed cleared
+// between them and no mesh pause, and lists its cut list among its artifacts.
+TEST(DesignKindsEndToEnd, AWireScaffoldPrintsItsConnectorPlatesOneAfterAnother) {
+  DaemonFixture daemon("scaffold-plates", small_bed_printer());
+  daemon.start();
+  const fs::path design = source_path("tests/daemon_e2e/data/scaffold-tetra.yaml");
+  const long long id = submit_design(daemon, design.string() + " --printer sim1");
+  auto job = daemon.wait_status(id, "awaiting-bed-clear");
+  EXPECT_EQ(job["plate"], 2);
+  ASSERT_EQ(job["plates"].size(), 2u);
+  std::map<std::string, std::string> roles;
+  for (const auto& artifact : job["artifacts"]) roles[artifact["file"]] = artifact["role"];
+  EXPECT_EQ(roles["plates/cutlist.csv"], "cut-list");
+  EXPECT_EQ(roles["plates/fea-report.json"], "report");
+  EXPECT_EQ(roles["plates/assembly.md"], "assembly-steps");
+  EXPECT_EQ(roles["plates/connector-3.stl"], "model");
+  EXPECT_TRUE(fs::exists(job_dir(daemon, id) / "plates/cutlist.csv"));
+  ASSERT_EQ(daemon.cli("resume --printer sim1 --yes").exit_code, 0);
+  daemon.wait_status(id, "done");
+
+  const auto events = daemon.events(id);
+  const std::vector<std::string> expected = {
+      "submitted",          "preparing", "prepared", "started",    "plate-done",
+      "awaiting-bed-clear", "confirmed", "started",  "plate-done", "done"};
+  EXPECT_EQ(milestones(events), expected);
+  for (int plate : {1, 2})
+    for (const auto& command : file_commands(plate_gcode(daemon, id, plate)))
+      EXPECT_EQ(command.text.find("M601"), std::string::npos);
+  const auto log = daemon.cli("log " + std::to_string(id));
+  EXPECT_NE(log.out.find("plates/cutlist.csv (cut-list)"), std::string::npos) << log.out;
+}
+
+// The daemon keeps a copy of the design under the job's input/, but finds the mesh it names
+// (examples/parts/cube-150.stl, relative) beside the file it was submitted from.
+TEST(DesignKindsEndToEnd, AScaffoldsMeshIsFoundBesideTheSubmittedDesign) {
+  DaemonFixture daemon("scaffold-mesh");
+  daemon.start();
+  const long long id = submit_design(
+      daemon, source_path("examples/scaffold-cube.yaml").string() + " --printer sim1");
+  const auto job = daemon.wait_job(
+      id, [](const json& j) { return j["status"] != "queued" && j["status"] != "preparing"; });
+  ASSERT_NE(job["status"], "failed") << job.dump();
+  EXPECT_EQ(job["plates"].size(), 1u);
+  EXPECT_TRUE(fs::exists(job_dir(daemon, id) / "input" / "scaffold-cube.yaml"));
+  EXPECT_FALSE(fs::exists(job_dir(daemon, id) / "input" / "parts"));
   daemon.call("job.cancel", {{"job", id}});
 }
 

@@ -22,6 +22,19 @@ inline const std::string kArc = source_path("examples/parts/tooth-arc-12.stl").s
 inline const std::string kTwoPlates = source_path("tests/daemon_e2e/data/two-plates.yaml").string();
 inline const std::string kSmallBed = source_path("tests/daemon_e2e/data/small-bed.yaml").string();
 
+// The config line of a simulated printer with that bed ("sim1"), PLA, as fast as it goes.
+inline std::string small_bed_printer(double time_scale = 0) {
+  return "  - name: sim1\n"
+         "    port: sim\n"
+         "    profile: " +
+         kSmallBed +
+         "\n"
+         "    material: pla\n"
+         "    window: ping-pong\n"
+         "    sim: {time_scale: " +
+         std::to_string(time_scale) + ", heat_time_scale: 0}\n";
+}
+
 // One command line of a G-code file as the streamer sends it.
 struct FileCommand {
   std::uint64_t line = 0;

@@ -82,7 +82,7 @@ std::map<std::string, std::string> recorded() {
 
 TEST(ExampleOutputs, MatchTheRecordedHashes) {
   std::map<std::string, std::string> actual;
-  for (const char* example : {"boat-arch", "spine", "table-leg", "twist"}) {
+  for (const char* example : {"boat-arch", "scaffold-cube", "spine", "table-leg", "twist"}) {
     const auto dir = fresh_dir(std::string("example-outputs-") + example) / "out";
     const auto result = run_zipfab(
         "design -q " + (source_dir / "examples" / (std::string(example) + ".yaml")).string() +
