@@ -22,9 +22,11 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <numeric>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "geometry/cgal/mesh_solid.hpp"
@@ -151,8 +153,8 @@ struct LabelFrame {
   double cell_mm = 0;
 };
 
-// The cells fill the cap free of sleeves (seen from the centre) as far as they can, between 0.5 mm
-// (a nozzle's line) and 1 mm.
+// The cells fill the cap free of sleeves and of the flat (seen from the centre) as far as they
+// can, between 0.5 mm (a nozzle's line) and 1 mm.
 LabelFrame label_frame(const ConnectorSpec& spec, int columns) {
   LabelFrame frame;
   frame.out = spec.label_direction;
@@ -168,6 +170,10 @@ LabelFrame label_frame(const ConnectorSpec& spec, int columns) {
   for (const Vec3& a : spec.directions)
     free_cap =
         std::min(free_cap, std::acos(std::clamp(dot(a, frame.out), -1.0, 1.0)) - sleeve_cover);
+  if (spec.has_flat())  // nor the cone the flat cuts off, at the digits' tops (1 mm out at most)
+    free_cap =
+        std::min(free_cap, std::acos(std::clamp(dot(spec.down_direction, frame.out), -1.0, 1.0)) -
+                               std::acos(spec.flat_depth_mm / (hub_mm + 1)));
   free_cap = std::max(free_cap, std::numbers::pi / 36);
   const double half_diagonal_cells = std::hypot(columns / 2.0, kDigitRows / 2.0);
   const double fit_mm = 0.9 * hub_mm * std::tan(free_cap) / half_diagonal_cells;
@@ -308,6 +314,15 @@ Surface exact_connector(const ConnectorSpec& spec, const ConnectorBuildOptions& 
                           spec.sleeve_end_mm() + spec.wall_mm, spec.bore_radius_mm(), n,
                           turn + 0.43 + 0.61 * static_cast<double>(i)));
   apply(solid, bores, Operation::subtract, "bores", spec.node);
+  if (spec.has_flat()) {
+    // Everything beyond the flat, along down: a prism wider than the part (its polygon's
+    // inscribed circle covers every sleeve) and deeper than it.
+    const double reach = spec.sleeve_end_mm() + spec.sleeve_radius_mm() + 2;
+    apply(solid,
+          cylinder(spec.down_direction, spec.flat_depth_mm, spec.flat_depth_mm + reach,
+                   reach / std::cos(std::numbers::pi / n), n, turn + 0.29),
+          Operation::subtract, "flat", spec.node);
+  }
   return solid;
 }
 
@@ -324,6 +339,34 @@ std::optional<TriangleMesh> rounded_solid(const Surface& exact) {
   return mesh;
 }
 
+// The same mesh whatever order corefinement visited the solid in (it walks sets ordered by
+// address, so its output order follows the heap's layout, which the command line alone changes):
+// vertices sorted by position, each triangle from its lowest vertex on, triangles sorted.
+TriangleMesh in_canonical_order(const TriangleMesh& mesh) {
+  const std::vector<Vec3>& vertices = mesh.vertices();
+  std::vector<std::uint32_t> order(vertices.size());
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const Vec3 &p = vertices[a], &q = vertices[b];
+    return std::tie(p.x, p.y, p.z) < std::tie(q.x, q.y, q.z);
+  });
+  std::vector<std::uint32_t> rank(vertices.size());
+  for (std::uint32_t i = 0; i < order.size(); ++i) rank[order[i]] = i;
+  std::vector<Triangle> triangles;
+  triangles.reserve(mesh.triangle_count());
+  for (const Triangle& t : mesh.triangles()) {
+    Triangle r{rank[t[0]], rank[t[1]], rank[t[2]]};
+    std::rotate(r.begin(), std::min_element(r.begin(), r.end()), r.end());
+    triangles.push_back(r);
+  }
+  std::sort(triangles.begin(), triangles.end());
+  TriangleMesh out(mesh.source());
+  out.reserve(vertices.size(), triangles.size());
+  for (std::uint32_t i : order) out.add_vertex(vertices[i]);
+  for (const Triangle& t : triangles) out.add_triangle(t[0], t[1], t[2]);
+  return out;
+}
+
 }  // namespace
 
 TriangleMesh build_connector(const ConnectorSpec& spec, const ConnectorBuildOptions& options) {
@@ -333,7 +376,7 @@ TriangleMesh build_connector(const ConnectorSpec& spec, const ConnectorBuildOpti
         "build_connector: a spec not from connector_specs, or too few segments");
   for (int attempt = 0; attempt < kAttempts; ++attempt) {
     std::optional<TriangleMesh> mesh = rounded_solid(exact_connector(spec, options, attempt));
-    if (mesh) return *std::move(mesh);
+    if (mesh) return in_canonical_order(*mesh);
   }
   throw std::runtime_error(
       fmt::format("connector of node {}: rounding the exact solid to doubles broke it {} times",
@@ -341,9 +384,9 @@ TriangleMesh build_connector(const ConnectorSpec& spec, const ConnectorBuildOpti
 }
 
 TriangleMesh oriented_for_print(const TriangleMesh& connector, const ConnectorSpec& spec) {
-  // The rotation taking the up sleeve's direction a to +Z (Rodrigues), or a half turn about X when
-  // a points straight down.
-  const Vec3 a = normalized(spec.directions.at(spec.up_sleeve));
+  // The rotation taking a = −down to +Z (Rodrigues), or a half turn about X when a points
+  // straight down.
+  const Vec3 a = -normalized(spec.down_direction);
   const Vec3 z{0, 0, 1};
   std::array<Vec3, 3> rows = {Vec3{1, 0, 0}, Vec3{0, -1, 0}, Vec3{0, 0, -1}};
   if (dot(a, z) > -1 + 1e-12) {

@@ -1,6 +1,6 @@
 // build_connector: the printed connector of one scaffold node as a watertight solid (spec 001 §5):
-// a sphere hub, one sleeve per rod, each bored from the stop radius outwards, and the node number
-// embossed where no sleeve is; then turned and placed for printing.
+// a sphere hub, one sleeve per rod, each bored from the stop radius outwards, the node number
+// embossed where no sleeve is, the hub cut flat to stand on; then turned and placed for printing.
 #pragma once
 
 #include "geometry/triangle_mesh.hpp"
@@ -21,9 +21,9 @@ struct ConnectorBuildOptions {
 TriangleMesh build_connector(const wire_scaffold::ConnectorSpec& spec,
                              const ConnectorBuildOptions& options = {});
 
-// `connector` (as build_connector gives it) turned so that the spec's up sleeve points along +Z
-// (its bore then prints round, without overhang), with its lowest point at z = 0 and the node's
-// centre over x = y = 0.
+// `connector` (as build_connector gives it) turned so that the spec's down direction points along
+// −Z (every sleeve leans away from the bed as far as the node allows, and the flat, if any, lies
+// on it), with its lowest point at z = 0 and the node's centre over x = y = 0.
 TriangleMesh oriented_for_print(const TriangleMesh& connector,
                                 const wire_scaffold::ConnectorSpec& spec);
 

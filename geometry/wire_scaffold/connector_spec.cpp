@@ -81,9 +81,10 @@ double nearest_rod_cos(const Vec3& u, const std::vector<Vec3>& directions) {
   return nearest;
 }
 
-// The direction that maximises the smallest angle to any rod: the best of a Fibonacci sphere, then
-// a pattern search with halving steps. Deterministic, so a node's part is the same on every run.
-Vec3 label_direction(const std::vector<Vec3>& directions) {
+// The direction that maximises the smallest angle to any of `directions`: the best of a Fibonacci
+// sphere, then a pattern search with halving steps. Deterministic, so a node's part is the same on
+// every run.
+Vec3 farthest_direction(const std::vector<Vec3>& directions) {
   if (directions.size() == 1) return -directions.front();
   Vec3 best{0, 0, 1};
   double best_cos = 2;
@@ -118,7 +119,27 @@ Vec3 label_direction(const std::vector<Vec3>& directions) {
   return best;
 }
 
-// The sleeve printed along +Z: the one closest to vertical, up or down (the first of equals).
+// How far below the centre (along `down`) the sleeves reach: each sleeve runs from the centre to
+// its end, so it reaches max(0, end·cos α) + r·sin α, with α its angle to down.
+double sleeves_reach_mm(const ConnectorSpec& spec, const Vec3& down) {
+  double reach = 0;
+  for (const Vec3& a : spec.directions) {
+    const double c = std::clamp(dot(a, down), -1.0, 1.0);
+    const double s = std::sqrt(1 - c * c);
+    reach = std::max(reach, std::max(0.0, spec.sleeve_end_mm() * c) + spec.sleeve_radius_mm() * s);
+  }
+  return reach;
+}
+
+// The flat's depth (ConnectorSpec::flat_depth_mm): as large a flat as leaves 0.7 of the hub's
+// radius below the centre and keeps 0.2 mm off every sleeve; none if that leaves under 0.3 mm.
+double flat_depth_mm(const ConnectorSpec& spec) {
+  const double hub = spec.hub_radius_mm();
+  const double depth = std::max(0.7 * hub, sleeves_reach_mm(spec, spec.down_direction) + 0.2);
+  return depth > hub - 0.3 ? hub : depth;
+}
+
+// The most vertical sleeve, up or down (the first of equals).
 std::size_t most_vertical(const std::vector<Vec3>& directions) {
   std::size_t best = 0;
   for (std::size_t i = 1; i < directions.size(); ++i)
@@ -144,7 +165,11 @@ ConnectorSpec node_spec(const FrameModel& model, int node, const std::vector<int
   spec.socket_depth_mm = std::max(kMinSocketDepth_mm, kSocketDepthPerDiameter * d);
   spec.min_angle_deg = smallest_angle_deg(spec, min_angle_deg, where);
   spec.stop_radius_mm = stop_radius_mm(spec);
-  spec.label_direction = label_direction(spec.directions);
+  spec.down_direction = farthest_direction(spec.directions);
+  spec.flat_depth_mm = flat_depth_mm(spec);
+  std::vector<Vec3> avoid = spec.directions;
+  avoid.push_back(spec.down_direction);
+  spec.label_direction = farthest_direction(avoid);
   spec.up_sleeve = most_vertical(spec.directions);
   return spec;
 }

@@ -4,6 +4,8 @@
 // Also the cut length of each rod, which those stops set.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -33,15 +35,31 @@ struct ConnectorSpec {
   // rod's end). Every bore lies inside a cone of half-angle atan(bore/2 / r_s) < θ_min/2 about its
   // rod, so no two bores meet.
   double stop_radius_mm = 0;
-  Vec3 label_direction;       // unit, farthest from every rod: the number goes there
-  std::size_t up_sleeve = 0;  // index into rods: the most vertical sleeve, printed along +Z
+  // The print's down, unit: the direction farthest from every rod, so that every sleeve leans
+  // away from the bed as far as this node allows (oriented_for_print turns it to −Z).
+  Vec3 down_direction;
+  // The hub is cut flat this far from the centre along down_direction, so that the part stands
+  // on a flat instead of a point: at least 0.7 of the hub's radius, and below every sleeve (no
+  // sleeve or bore is cut). hub_radius_mm() when no flat fits: nothing is cut.
+  double flat_depth_mm = 0;
+  Vec3 label_direction;       // unit, farthest from every rod and from down: the number goes there
+  std::size_t up_sleeve = 0;  // index into rods: the most vertical sleeve (the hub's poles)
 
   std::size_t valence() const { return rods.size(); }
   double bore_radius_mm() const { return bore_mm / 2; }
   double sleeve_radius_mm() const { return bore_mm / 2 + wall_mm; }          // outer
   double sleeve_end_mm() const { return stop_radius_mm + socket_depth_mm; }  // from the centre
-  // The printed sphere: half a wall beyond the stops, so that it covers them.
-  double hub_radius_mm() const { return stop_radius_mm + wall_mm / 2; }
+  // The printed sphere: half a wall beyond the stops, so that it covers them, and a wall beyond
+  // the sleeves' outside, so that between them there is hub left for the number and the flat.
+  double hub_radius_mm() const {
+    return std::max(stop_radius_mm + wall_mm / 2, sleeve_radius_mm() + wall_mm);
+  }
+  bool has_flat() const { return flat_depth_mm < hub_radius_mm(); }
+  // The flat's radius, 0 without one.
+  double flat_radius_mm() const {
+    const double r = hub_radius_mm();
+    return has_flat() ? std::sqrt(r * r - flat_depth_mm * flat_depth_mm) : 0;
+  }
 };
 
 // One spec per node, in node order, for the model's rod diameter. Validates the model (messages

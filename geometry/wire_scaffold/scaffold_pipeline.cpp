@@ -95,6 +95,7 @@ ScaffoldPipeline::ScaffoldPipeline(const DesignHeader& header, ScaffoldDesign de
     }
   });
   initial_ = as_design_error([&] { return graph(settings); });
+  if (repair_) timings_.push_back({"mesh repair", repair_->seconds});
   initial_.section = {design_.rod_diameter_mm, rod_.E_MPa, rod_.G_MPa};
   as_design_error([&] {
     apply_supports_and_loads(design_, initial_);
@@ -291,7 +292,10 @@ nlohmann::json ScaffoldPipeline::manifest() const {
     out["coupon"] = {{"clearances_mm", coupon_->clearances_mm},
                      {"bore_x_mm", coupon_->bore_x_mm},
                      {"height_mm", coupon_->height_mm}};
-  if (repair_) out["mesh_repair"] = repair_->to_json();
+  if (repair_) {
+    out["mesh_repair"] = repair_->to_json();
+    out["mesh_repair"].erase("seconds");  // in the timings: the manifest is the same every run
+  }
   return out;
 }
 

@@ -84,7 +84,8 @@ TEST(BoxesKind, OnlyItsFolderAndOneRegistrationLineNameIt) {
   const auto result =
       run_zipfab("design " + write_boxes(dir, "print").string() + " -o " + (dir / "out").string());
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_THAT(result.err, HasSubstr(":2: kind: unknown kind 'boxes' (known: structcurve)"));
+  EXPECT_THAT(result.err,
+              HasSubstr(":2: kind: unknown kind 'boxes' (known: structcurve, wire_scaffold)"));
 }
 
 TEST(BoxesKind, ZipfabDesignPrintsThemOnOnePlateAndListsTheCutList) {

@@ -125,8 +125,9 @@ TEST(DesignFile, ToleranceOutOfRange) {
 TEST(DesignFile, UnknownTemplateKindVersionAndKeys) {
   EXPECT_THAT(error_of(replaced(valid, "revolute-a", "revolute-c")),
               HasSubstr("d.yaml:11: template: unknown template 'revolute-c'"));
-  EXPECT_THAT(error_of(replaced(valid, "structcurve", "wireframe")),
-              HasSubstr("d.yaml:2: kind: unknown kind 'wireframe' (known: structcurve)"));
+  EXPECT_THAT(
+      error_of(replaced(valid, "structcurve", "wireframe")),
+      HasSubstr("d.yaml:2: kind: unknown kind 'wireframe' (known: structcurve, wire_scaffold)"));
   EXPECT_THAT(error_of(replaced(valid, "zipfab: 1", "zipfab: 2")),
               HasSubstr("zipfab: unsupported design file version '2'"));
   EXPECT_THAT(error_of(replaced(valid, "tolerance:", "tolerence:")),

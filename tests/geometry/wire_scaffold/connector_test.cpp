@@ -163,25 +163,33 @@ TEST_P(ConnectorTest, SpecFollowsTheRodsAndTheFormulas) {
   EXPECT_DOUBLE_EQ(spec.bore_mm, d + 0.15);
   EXPECT_DOUBLE_EQ(spec.socket_depth_mm, std::max(10.0, 2.5 * d));
   EXPECT_NEAR(spec.stop_radius_mm, expected_stop_radius_mm(d, c.min_angle_deg), 1e-12);
-  EXPECT_DOUBLE_EQ(spec.hub_radius_mm(), spec.stop_radius_mm + spec.wall_mm / 2);
+  EXPECT_DOUBLE_EQ(spec.hub_radius_mm(), std::max(spec.stop_radius_mm + spec.wall_mm / 2,
+                                                  (d + 0.15) / 2 + 2 * spec.wall_mm));
   for (std::size_t i = 0; i < spec.valence(); ++i) {
     const auto [a, other] = b.model.rods[spec.rods[i]];
     EXPECT_EQ(a, 0);
     const Vec3 towards = normalized(b.model.nodes_mm[other] - b.model.nodes_mm[0]);
     EXPECT_NEAR(norm(spec.directions[i] - towards), 0, 1e-12) << "rod " << spec.rods[i];
   }
-  // The label goes as far from every rod as the sphere allows (of 200,000 directions, none is
-  // farther from the nearest rod by over 0.05°); for the cube corner, opposite its three edges.
-  auto clearance_deg = [&](const Vec3& u) {
+  // The print's down goes as far from every rod as the sphere allows (of 200,000 directions, none
+  // is farther from the nearest rod by over 0.05°); for the cube corner, opposite its three
+  // edges. The label goes as far from the rods and from down.
+  auto clearance_deg = [](const Vec3& u, const std::vector<Vec3>& from) {
     double nearest = 180;
-    for (const Vec3& a : spec.directions)
+    for (const Vec3& a : from)
       nearest = std::min(nearest, std::atan2(norm(cross(u, a)), dot(u, a)) * 180 / kPi);
     return nearest;
   };
-  const double label_deg = clearance_deg(spec.label_direction);
-  for (const Vec3& u : fibonacci_sphere(200000)) ASSERT_LE(clearance_deg(u), label_deg + 0.05);
+  std::vector<Vec3> rods_and_down = spec.directions;
+  rods_and_down.push_back(spec.down_direction);
+  const double down_deg = clearance_deg(spec.down_direction, spec.directions);
+  const double label_deg = clearance_deg(spec.label_direction, rods_and_down);
+  for (const Vec3& u : fibonacci_sphere(200000)) {
+    ASSERT_LE(clearance_deg(u, spec.directions), down_deg + 0.05);
+    ASSERT_LE(clearance_deg(u, rods_and_down), label_deg + 0.05);
+  }
   if (!c.diagonals) {
-    EXPECT_NEAR(label_deg, std::acos(-1 / std::sqrt(3.0)) * 180 / kPi, 0.05);
+    EXPECT_NEAR(down_deg, std::acos(-1 / std::sqrt(3.0)) * 180 / kPi, 0.05);
   }
 }
 
@@ -207,8 +215,11 @@ TEST_P(ConnectorTest, IsAWatertightSolidOfTheExpectedVolume) {
   const double lower =
       0.97 * hub_mm3 - n * kPi * r_b * r_b * (hub - s.stop_radius_mm) +
       n * 0.99 * kPi * (r_o * r_o - r_b * r_b) * std::max(0.0, s.sleeve_end_mm() - apart_mm);
+  // Less the cap cut off for the flat.
+  const double cap_mm = hub - s.flat_depth_mm;
+  const double cap_mm3 = kPi * cap_mm * cap_mm * (3 * hub - cap_mm) / 3;
   const double volume = MeshSolid::inspect(b.plain).volume_mm3;
-  EXPECT_GT(volume, lower);
+  EXPECT_GT(volume, lower - cap_mm3);
   EXPECT_LT(volume, upper);
 }
 
@@ -288,7 +299,17 @@ TEST_P(ConnectorTest, DigitsStandOutOfTheHub) {
   EXPECT_LE(farthest(b.plain), s.hub_radius_mm() + 1e-9);
 }
 
-TEST_P(ConnectorTest, PrintsWithItsMostVerticalSleeveUp) {
+// v turned by the rotation that takes the unit vector a to +Z (Rodrigues).
+Vec3 turned_to_z(const Vec3& v, const Vec3& a) {
+  const Vec3 z{0, 0, 1};
+  const Vec3 axis = cross(a, z);
+  const double sin_t = norm(axis), cos_t = dot(a, z);
+  if (sin_t < 1e-12) return cos_t > 0 ? v : Vec3{v.x, -v.y, -v.z};
+  const Vec3 k = axis * (1 / sin_t);
+  return v * cos_t + cross(k, v) * sin_t + k * (dot(k, v) * (1 - cos_t));
+}
+
+TEST_P(ConnectorTest, PrintsStandingOnItsFlatWithEverySleeveWhole) {
   const Built& b = built(GetParam());
   const ConnectorSpec& s = b.spec;
   const TriangleMesh printed = oriented_for_print(b.mesh, s);
@@ -296,13 +317,30 @@ TEST_P(ConnectorTest, PrintsWithItsMostVerticalSleeveUp) {
   const SolidReport report = MeshSolid::inspect(printed);
   EXPECT_TRUE(report.bounds_volume);
   EXPECT_NEAR(report.volume_mm3, MeshSolid::inspect(b.mesh).volume_mm3, 1e-9 * report.volume_mm3);
-  // The most vertical rod (the first of equals): z for the cube corner, z again with diagonals.
-  const Vec3 up = s.directions[s.up_sleeve];
-  EXPECT_NEAR(up.z, 1, 1e-12);
-  // The centre ends up over the origin, as high as the part reached below it along the up sleeve.
-  double below_mm = 0;
-  for (const Vec3& v : b.mesh.vertices()) below_mm = std::max(below_mm, -dot(v, up));
-  expect_sleeve(PointInside(printed), s, {0, 0, below_mm}, {0, 0, 1}, "up sleeve");
+  // The flat: 0.7 of the hub's radius below the centre, or 0.2 mm below the lowest sleeve (a
+  // sleeve from the centre at α to down reaches max(0, end·cos α) + r·sin α down), on the bed,
+  // as wide as the cut through the faceted hub allows.
+  double reach_mm = 0;
+  for (const Vec3& a : s.directions) {
+    const double c = dot(a, s.down_direction);
+    reach_mm = std::max(reach_mm, std::max(0.0, s.sleeve_end_mm() * c) +
+                                      s.sleeve_radius_mm() * std::sqrt(1 - c * c));
+  }
+  ASSERT_TRUE(s.has_flat());
+  EXPECT_NEAR(s.flat_depth_mm, std::max(0.7 * s.hub_radius_mm(), reach_mm + 0.2), 1e-9);
+  double flat_mm = 0;
+  for (const Vec3& v : printed.vertices())
+    if (v.z < 1e-9) flat_mm = std::max(flat_mm, std::hypot(v.x, v.y));
+  EXPECT_GT(flat_mm, 0.95 * s.flat_radius_mm());
+  EXPECT_LE(flat_mm, s.flat_radius_mm() + 1e-9);
+  // Every sleeve leans up from the bed, and each is whole: bore, stop and wall where they were.
+  const Vec3 up = -s.down_direction;
+  const PointInside probe(printed);
+  for (std::size_t i = 0; i < s.valence(); ++i) {
+    const Vec3 axis = turned_to_z(s.directions[i], up);
+    EXPECT_GT(axis.z, -1e-9) << "rod " << s.rods[i];
+    expect_sleeve(probe, s, {0, 0, s.flat_depth_mm}, axis, fmt::format("rod {}", s.rods[i]));
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Nodes, ConnectorTest,
@@ -362,7 +400,8 @@ TEST(ConnectorSpecTest, ANodeWithOneRodTakesTheMinimumAngle) {
   const std::vector<ConnectorSpec> specs = connector_specs(model, 0.15, 40);
   EXPECT_DOUBLE_EQ(specs[0].min_angle_deg, 40);
   EXPECT_NEAR(specs[0].stop_radius_mm, expected_stop_radius_mm(3.175, 40), 1e-12);
-  EXPECT_NEAR(norm(specs[0].label_direction - Vec3{-1, 0, 0}), 0, 1e-12);
+  EXPECT_NEAR(norm(specs[0].down_direction - Vec3{-1, 0, 0}), 0, 1e-12);
+  EXPECT_NEAR(specs[0].label_direction.x, 0, 1e-3);  // square to the rod and to down
 }
 
 TEST(ConnectorSpecTest, RodsInLineKeepAWallBetweenTheirBores) {
