@@ -114,6 +114,39 @@ bool step(Current& current, const ScaffoldRules& rules, RankBy rank, const std::
   return true;
 }
 
+// A refinement the design names, applied as a step with it as the one candidate.
+void apply_named(Current& current, const NamedRefinement& named, const ScaffoldRules& rules,
+                 const std::string& where, RefinementStep& record) {
+  const int count = static_cast<int>(current.model.nodes_mm.size());
+  for (int node : {named.i, named.j, named.k})
+    if (node < 0 || node >= count)
+      throw InputError(fmt::format("{}: node {} does not exist (the scaffold has {} nodes here)",
+                                   named.where, node, count));
+  const auto candidate = make_candidate(current.model, current.solution.node_stress_MPa, named.type,
+                                        named.i, named.j, named.k);
+  if (!candidate)
+    throw InputError(fmt::format(
+        "{}: type {} of triangle ({}, {}, {}) needs rods {}–{} and {}–{} "
+        "not on one line",
+        named.where, named.type, named.i, named.j, named.k, named.i, named.j, named.i, named.k));
+  require_rules(candidate->model, rules, named.where);
+  const FrameModel& m = candidate->model;
+  if (const auto clashes =
+          rod_clashes(m.nodes_mm, m.rods, m.section.diameter_mm, candidate->first_link_rod);
+      !clashes.empty())
+    throw InputError(fmt::format("{}: {}", named.where, clashes.front().what));
+  record.node = named.i;
+  record.max_stress_before_MPa = max_stress_MPa(current.solution);
+  record.compliance_before_Nmm = current.solution.compliance_Nmm;
+  Evaluated chosen = evaluate(*candidate, record.compliance_before_Nmm, where);
+  record.candidates = {chosen.result};
+  record.chosen = 0;
+  record.max_stress_after_MPa = chosen.result.max_stress_MPa;
+  record.compliance_after_Nmm = chosen.result.compliance_Nmm;
+  current.model = candidate->model;
+  current.solution = std::move(chosen.solution);
+}
+
 }  // namespace
 
 const char* to_string(StopReason reason) {
@@ -147,6 +180,12 @@ int first_acceptable(const std::vector<CandidateResult>& ranked) {
 
 RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
                         int max_iterations, const std::string& where, RankBy rank) {
+  return refine(std::move(model), yield_MPa, rules, max_iterations, where, rank, {});
+}
+
+RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
+                        int max_iterations, const std::string& where, RankBy rank,
+                        const std::vector<NamedRefinement>& named) {
   check_arguments(yield_MPa, max_iterations, where);
   require_rules(model, rules, where);
   Current current{std::move(model), {}};
@@ -155,8 +194,11 @@ RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules&
   report.rank = rank;
   report.max_stress_before_MPa = max_stress_MPa(current.solution);
   report.stop = StopReason::below_yield;
+  for (const NamedRefinement& refinement : named)
+    apply_named(current, refinement, rules, where, report.steps.emplace_back());
+  const std::size_t named_steps = report.steps.size();
   while (max_stress_MPa(current.solution) > yield_MPa) {
-    if (static_cast<int>(report.steps.size()) >= max_iterations) {
+    if (static_cast<int>(report.steps.size() - named_steps) >= max_iterations) {
       report.stop = StopReason::iteration_limit;
       break;
     }

@@ -59,6 +59,14 @@ struct RefinementReport {
   FrameSolution solution;
 };
 
+// A refinement the design names ("the user chooses", spec 001 §3): type 1..3 of triangle
+// (i, j, k), i the node refined, in the scaffold as the named refinements before it left it.
+struct NamedRefinement {
+  int type = 0;
+  int i = 0, j = 0, k = 0;
+  std::string where;  // "design.yaml:31: refine.apply[0]", for its errors
+};
+
 // Ascending average stress (by RankBy::max_stress: ascending maximum stress, then average);
 // stresses within 1e-6 MPa (1 Pa, far above round-off and far below any stress that matters)
 // tie and go by added length ascending, then type and triangle.
@@ -77,5 +85,12 @@ int first_acceptable(const std::vector<CandidateResult>& ranked);
 RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
                         int max_iterations, const std::string& where,
                         RankBy rank = RankBy::average_stress);
+
+// The named refinements first, each a step of its own with one candidate, chosen (InputError at
+// its `where` for a node that does not exist, a triangle that is not one, or a result that breaks
+// the rules or passes through a rod); then the loop above, its max_iterations not counting them.
+RefinementReport refine(FrameModel model, double yield_MPa, const ScaffoldRules& rules,
+                        int max_iterations, const std::string& where, RankBy rank,
+                        const std::vector<NamedRefinement>& named);
 
 }  // namespace zipfab::geometry::wire_scaffold

@@ -262,6 +262,32 @@ void parse_analysis(const DesignReader& reader, ScaffoldDesign& design) {
     design.loads.push_back(load(reader, loads[k], fmt::format("analysis.loads[{}]", k)));
 }
 
+// refine.apply: [{type: 1..3, triangle: [i, j, k]}, ...], i the node refined.
+void parse_named(const DesignReader& reader, const YAML::Node& apply, ScaffoldDesign& design) {
+  if (!apply.IsSequence())
+    reader.fail(apply, "refine.apply", "expected a list of {type, triangle: [i, j, k]}");
+  for (std::size_t n = 0; n < apply.size(); ++n) {
+    const auto item = apply[n];
+    const std::string key = fmt::format("refine.apply[{}]", n);
+    if (!item.IsMap()) reader.fail(item, key, "expected {type: 1, 2 or 3, triangle: [i, j, k]}");
+    reader.reject_unknown(item, key + ".", {"type", "triangle"});
+    for (const char* required : {"type", "triangle"})
+      if (!item[required]) reader.fail(item, key + "." + required, "missing (required)");
+    NamedRefinement named;
+    named.type = whole(reader, item["type"], key + ".type", 1, 3);
+    const auto triangle = item["triangle"];
+    if (!triangle.IsSequence() || triangle.size() != 3)
+      reader.fail(triangle, key + ".triangle",
+                  "expected [i, j, k]: the node refined, then two of its neighbours");
+    const int high = std::numeric_limits<int>::max();
+    named.i = whole(reader, triangle[0], key + ".triangle", 0, high);
+    named.j = whole(reader, triangle[1], key + ".triangle", 0, high);
+    named.k = whole(reader, triangle[2], key + ".triangle", 0, high);
+    named.where = reader.where(item) + ": " + key;
+    design.named.push_back(named);
+  }
+}
+
 std::optional<RankBy> rank_from(const std::string& text) {
   for (RankBy rank : {RankBy::average_stress, RankBy::max_stress})
     if (text == to_string(rank)) return rank;
@@ -271,7 +297,8 @@ std::optional<RankBy> rank_from(const std::string& text) {
 void parse_refine_and_connectors(const DesignReader& reader, ScaffoldDesign& design) {
   if (auto refine = reader.root()["refine"]) {
     if (!refine.IsMap()) reader.fail(refine, "refine", "expected {max_iters, pick}");
-    reader.reject_unknown(refine, "refine.", {"max_iters", "pick", "rank"});
+    reader.reject_unknown(refine, "refine.", {"max_iters", "pick", "rank", "apply"});
+    if (auto apply = refine["apply"]) parse_named(reader, apply, design);
     if (auto v = refine["rank"]) {
       const auto rank = rank_from(reader.text(v, "refine.rank"));
       if (!rank)

@@ -59,6 +59,7 @@ struct ScaffoldDesign : DesignBody {
   std::vector<LoadSpec> loads;
   int max_iterations = 20;
   RankBy rank = RankBy::average_stress;  // refine.rank
+  std::vector<NamedRefinement> named;    // refine.apply, before the automatic steps
   double fit_clearance_mm = 0.15;
   bool emboss = true;
   bool coupon = false;  // also print the clearance coupon (0–0.30 mm in 0.05 mm steps)

@@ -107,7 +107,7 @@ ScaffoldPipeline::ScaffoldPipeline(const DesignHeader& header, ScaffoldDesign de
   report_ = as_design_error([&] {
     // The analysis fails on a mechanism (too few supports): the ground selection is at fault.
     return refine(initial_, rod_.yield_MPa, design_.rules, design_.max_iterations,
-                  design_.ground.where, design_.rank);
+                  design_.ground.where, design_.rank, design_.named);
   });
   timings_.push_back({"analysis", seconds_since(start)});
 

@@ -496,5 +496,43 @@ TEST(RefinementLoop, SpecCubeHoldsSixKilograms) {
   EXPECT_LE(report.max_stress_after_MPa, kYield_MPa);
 }
 
+TEST(RefinementLoop, NamedRefinementsComeFirstAsTheirOwnSteps) {
+  // The portal's top corner 3 braced by hand with a Type 3 (midpoints of 3–0 and 3–2), then left
+  // to the loop; the named step does not count against max_iterations.
+  const FrameModel portal = square_portal(300, 1);
+  const RefinementReport report =
+      refine(portal, kYield_MPa, ScaffoldRules{}, 0, "p", RankBy::average_stress,
+             {{3, 3, 0, 2, "p.yaml:9: refine.apply[0]"}});
+  ASSERT_EQ(report.steps.size(), 1u);
+  const RefinementStep& step = report.steps[0];
+  EXPECT_EQ(step.node, 3);
+  ASSERT_EQ(step.candidates.size(), 1u);
+  EXPECT_EQ(step.chosen, 0);
+  EXPECT_EQ(step.candidates[0].type, 3);
+  EXPECT_EQ(report.model.nodes_mm.size(), 6u);
+  EXPECT_EQ(report.model.rods.size(), 7u);
+  EXPECT_NEAR(report.model.nodes_mm[4].z, 150, 1e-9);  // the midpoint of 3–0
+  EXPECT_NEAR(report.model.nodes_mm[5].x, 150, 1e-9);  // the midpoint of 3–2
+  EXPECT_LE(step.compliance_after_Nmm, step.compliance_before_Nmm * (1 + 1e-9));
+  EXPECT_EQ(report.stop, StopReason::below_yield);
+
+  auto message = [&](NamedRefinement named) {
+    return test::error_message([&] {
+      refine(portal, kYield_MPa, ScaffoldRules{}, 0, "p", RankBy::average_stress, {named});
+    });
+  };
+  EXPECT_EQ(message({1, 3, 0, 9, "p.yaml:9: refine.apply[0]"}),
+            "p.yaml:9: refine.apply[0]: node 9 does not exist (the scaffold has 4 nodes here)");
+  EXPECT_THAT(message({2, 3, 0, 1, "p.yaml:9: refine.apply[0]"}),
+              HasSubstr("p.yaml:9: refine.apply[0]: type 2 of triangle (3, 0, 1) needs rods 3–0 "
+                        "and 3–1"));
+  // Type 3 on a 50 mm portal: its 25 mm halves break the 30 mm rule.
+  EXPECT_THAT(test::error_message([&] {
+                refine(square_portal(50, 1), kYield_MPa, ScaffoldRules{}, 0, "p",
+                       RankBy::average_stress, {{3, 3, 0, 2, "p.yaml:9: refine.apply[0]"}});
+              }),
+              HasSubstr("p.yaml:9: refine.apply[0]: rod"));
+}
+
 }  // namespace
 }  // namespace zipfab::geometry::wire_scaffold

@@ -68,6 +68,13 @@ TEST(ScaffoldDesign, ReadsAnExplicitTetrahedronWithItsDefaults) {
   EXPECT_DOUBLE_EQ(d.fit_clearance_mm, 0.15);
   EXPECT_TRUE(d.emboss);
   EXPECT_FALSE(d.coupon);
+  EXPECT_TRUE(d.named.empty());
+  const DesignFile named = DesignFile::parse(
+      tetra() + "refine:\n  apply:\n    - {type: 2, triangle: [3, 0, 1]}\n", "tetra.yaml");
+  ASSERT_EQ(body(named).named.size(), 1u);
+  EXPECT_EQ(body(named).named[0].type, 2);
+  EXPECT_EQ(body(named).named[0].k, 1);
+  EXPECT_EQ(body(named).named[0].where, "tetra.yaml:17: refine.apply[0]");
 }
 
 TEST(ScaffoldDesign, SharesATotalLoadAndPinsTheLowestNodes) {
@@ -131,6 +138,10 @@ TEST(ScaffoldDesign, BadKeysAndValuesAreLocated) {
       {tetra() + "refine: {rank: cheapest}\n",
        "refine.rank: unknown 'cheapest' (average_stress, max_stress)"},
       {tetra() + "connectors: {fit_clearance_mm: 1.5}\n", "connectors.fit_clearance_mm"},
+      {tetra() + "refine: {apply: [{type: 4, triangle: [3, 0, 1]}]}\n",
+       "bad.yaml:15: refine.apply[0].type: 4 is not a whole number in 1 … 3"},
+      {tetra() + "refine: {apply: [{type: 1, triangle: [3, 0]}]}\n",
+       "refine.apply[0].triangle: expected [i, j, k]"},
       {tetra() + "constraints: {min_angle_deg: 200}\n", "constraints"},
   };
   for (const auto& c : cases)
