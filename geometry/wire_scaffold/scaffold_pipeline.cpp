@@ -187,7 +187,8 @@ void ScaffoldPipeline::pack(const profiles::Settings& settings) {
     const auto& part = connectors_[k];
     too_tall(part.bounding_box().max_z, part.source());
     PlateItem item;
-    item.label = std::to_string(specs_[k].node);
+    // No item label: the number inside the outline says it, as the hub does.
+    item.label = "";
     item.pieces.push_back({{footprint(part)}, {0, 0}, std::to_string(specs_[k].node)});
     items_.push_back(std::move(item));
     item_nodes_.push_back(specs_[k].node);
