@@ -35,5 +35,7 @@ void add_jobs_command(CLI::App& app, CommandBody& body);
 void add_log_command(CLI::App& app, CommandBody& body);
 void add_printers_command(CLI::App& app, CommandBody& body);
 void add_tui_command(CLI::App& app, CommandBody& body);
+// zipfabd's API keys (its key file, not its socket).
+void add_api_key_command(CLI::App& app, CommandBody& body);
 
 }  // namespace zipfab::cli

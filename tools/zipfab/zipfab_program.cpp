@@ -30,6 +30,7 @@ int zipfab_program(int argc, char** argv) {
   add_log_command(app, body);
   add_printers_command(app, body);
   add_tui_command(app, body);
+  add_api_key_command(app, body);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
