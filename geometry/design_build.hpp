@@ -2,6 +2,7 @@
 // with its own settings), its artifacts (files that are not printed) and its manifest part.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <string>
 #include <utility>
@@ -37,5 +38,18 @@ struct DesignBuild {
   std::string summary;                                  // what `zipfab design` prints
   std::vector<std::pair<std::string, double>> timings;  // seconds per stage of the kind
 };
+
+// A kind's pipeline's part of its build: its manifest part (timed, as a stage of its own), its
+// summary and its stages' timings.
+template <typename Pipeline>
+void add_manifest_and_summary(DesignBuild& build, const Pipeline& pipeline) {
+  const auto start = std::chrono::steady_clock::now();
+  build.manifest = pipeline.manifest();
+  build.summary = pipeline.summary();
+  build.timings = pipeline.timings();
+  build.timings.push_back(
+      {"manifest",
+       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+}
 
 }  // namespace zipfab::geometry

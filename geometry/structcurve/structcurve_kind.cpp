@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
-
 #include "geometry/design_file.hpp"
 #include "geometry/stl_writer.hpp"
 #include "geometry/structcurve/design_pipeline.hpp"
@@ -54,13 +52,7 @@ DesignBuild StructCurveKind::build(const DesignFile& design, const profiles::Set
       fmt::format("where the segments lie on the {} plate(s) and where the mesh goes",
                   pipeline->plates().size()),
       [pipeline] { return pipeline->layout_svg(); }));
-  const auto start = std::chrono::steady_clock::now();
-  build.manifest = pipeline->manifest();
-  build.summary = pipeline->summary();
-  build.timings = pipeline->timings();
-  build.timings.push_back(
-      {"manifest",
-       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  add_manifest_and_summary(build, *pipeline);
   return build;
 }
 

@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <memory>
 
 #include "geometry/stl_writer.hpp"
@@ -73,13 +72,7 @@ DesignBuild WireScaffoldKind::build(const DesignFile& design, const profiles::Se
                                  StlWriter::write_binary(pipeline->connectors()[k], path.string());
                                }});
   }
-  const auto start = std::chrono::steady_clock::now();
-  build.manifest = pipeline->manifest();
-  build.summary = pipeline->summary();
-  build.timings = pipeline->timings();
-  build.timings.push_back(
-      {"manifest",
-       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+  add_manifest_and_summary(build, *pipeline);
   return build;
 }
 
