@@ -85,9 +85,10 @@ AssemblyOrder assembly_order(const FrameModel& model, const std::string& where) 
 }
 
 AssemblySteps assembly_steps(const AssemblyOrder& order, const FrameModel& model,
-                             const std::vector<double>& cut_length_mm) {
+                             const std::vector<double>& cut_length_mm, const std::string& title,
+                             const std::string& figure) {
   AssemblySteps steps(
-      "Assembling the scaffold",
+      title,
       fmt::format("{} rods and {} connectors. Start with connector {} on the ground; every step "
                   "presses one rod into two connectors up to their stops. The last {} rods close "
                   "loops: flex the frame a little to get each one in.",
@@ -108,6 +109,10 @@ AssemblySteps assembly_steps(const AssemblyOrder& order, const FrameModel& model
     } else {
       step.text = fmt::format("Rod {}{} into connector {}, then connector {} onto its other end.",
                               move.rod, cut, move.from_node, move.to_node);
+    }
+    if (steps.steps().empty() && !figure.empty()) {
+      step.figure = figure;
+      step.caption = "the scaffold from three sides, every connector numbered";
     }
     steps.add(std::move(step));
   }

@@ -33,8 +33,12 @@ struct AssemblyOrder {
 AssemblyOrder assembly_order(const FrameModel& model, const std::string& where);
 
 // assembly.md's steps: one per move, naming the rod, its cut length (`cut_length_mm`, one per
-// rod, or empty) and the connectors it joins; loop-closing rods flagged.
+// rod, or empty) and the connectors it joins; loop-closing rods flagged. `title` heads them (the
+// design's name); `figure`, when given, is shown with the first step (scaffold.svg, where every
+// connector's number is).
 AssemblySteps assembly_steps(const AssemblyOrder& order, const FrameModel& model,
-                             const std::vector<double>& cut_length_mm);
+                             const std::vector<double>& cut_length_mm,
+                             const std::string& title = "the scaffold",
+                             const std::string& figure = {});
 
 }  // namespace zipfab::geometry::wire_scaffold

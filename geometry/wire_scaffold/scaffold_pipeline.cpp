@@ -233,7 +233,8 @@ std::string ScaffoldPipeline::scaffold_svg() const {
 
 std::string ScaffoldPipeline::assembly_md() const {
   const auto order = assembly_order(report_.model, where());
-  return assembly_steps(order, report_.model, cut_lengths_mm_).render();
+  return assembly_steps(order, report_.model, cut_lengths_mm_, header_.name, "scaffold.svg")
+      .render();
 }
 
 std::string ScaffoldPipeline::cut_list_csv() const {

@@ -77,8 +77,16 @@ TEST(AssemblyOrder, StepsNameTheRodsCutLengthsAndFlagTheLoops) {
   EXPECT_EQ(occurrences(text, "**Closes a loop:**"), order.loop_rods());
   EXPECT_EQ(occurrences(text, "(cut to 123.5 mm)"), model.rods.size());
   EXPECT_NE(text.find("18 rods and 8 connectors"), std::string::npos) << text;
+  EXPECT_EQ(text.rfind("# Assembly: the scaffold\n", 0), 0u) << text;
+  EXPECT_EQ(occurrences(text, "!["), 0u);
   const std::string without = assembly_steps(order, model, {}).render();
   EXPECT_EQ(occurrences(without, "cut to"), 0u);
+  // With the design's name and the drawing, shown once, with the first step.
+  const std::string named =
+      assembly_steps(order, model, cut_mm, "cube-150", "scaffold.svg").render();
+  EXPECT_EQ(named.rfind("# Assembly: cube-150\n", 0), 0u) << named;
+  EXPECT_EQ(occurrences(named, "](scaffold.svg)"), 1u);
+  EXPECT_LT(named.find("](scaffold.svg)"), named.find("## Step 2"));
 }
 
 }  // namespace
