@@ -16,6 +16,7 @@
 #include "core/contained.hpp"
 #include "core/excerpt.hpp"
 #include "core/input_error.hpp"
+#include "daemon/api_key_store.hpp"
 #include "daemon/job_preparer.hpp"
 #include "daemon/job_state_machine.hpp"
 #include "daemon/journal_salvage.hpp"
@@ -228,6 +229,7 @@ int Daemon::run() {
   spdlog::info("zipfabd {} listening on {} ({} printer(s), {} job(s) in {})", ZIPFAB_VERSION,
                config_.socket_path.string(), config_.printers.size(), jobs_.size(),
                config_.state_dir.string());
+  start_http();
 
   signals_.async_wait([this](const boost::system::error_code& error, int) {
     if (!error) begin_stop();
@@ -241,6 +243,25 @@ int Daemon::run() {
     if (contained("zipfabd: an event-loop handler", [this] { io_.run(); })) break;
   }
   return exit_code_;
+}
+
+// The web server, when the configuration asks for one (docs/web.md).
+void Daemon::start_http() {
+  if (!config_.http) return;
+  HttpServerOptions options;
+  options.listen = config_.http->listen;
+  options.trust_loopback = config_.http->trust_loopback;
+  options.api_keys =
+      config_.http->api_keys.empty() ? ApiKeyStore::default_path(config_) : config_.http->api_keys;
+  options.version = ZIPFAB_VERSION;
+  http_ = std::make_unique<HttpServer>(io_, options);
+  try {
+    http_->start();
+  } catch (const InputError& error) {
+    throw InputError(fmt::format("{}:{}: {}", config_.source.string(), config_.http->line_in_file,
+                                 error.what()));
+  }
+  for (const auto& endpoint : http_->endpoints()) spdlog::info("http listening on {}", endpoint);
 }
 
 // ---- the journal ------------------------------------------------------------------------------
@@ -534,6 +555,7 @@ void Daemon::finish_stop() {
     auto* entry = jobs_.active(name);
     if (!entry || entry->job.status != JobStatus::paused) session->stop_simulator();
   }
+  if (http_) http_->stop();
   if (server_) server_->stop();
   io_.stop();
 }

@@ -19,6 +19,7 @@
 
 #include "daemon/control_server.hpp"
 #include "daemon/daemon_config.hpp"
+#include "daemon/http_server.hpp"
 #include "daemon/job.hpp"
 #include "daemon/job_journal.hpp"
 #include "daemon/job_preparer.hpp"
@@ -102,6 +103,7 @@ class Daemon : public PrinterSessionListener {
 
   // Stopping.
   void begin_stop();
+  void start_http();
   void finish_stop();
   void tick();
   // One tick's work; true when a stop may finish (no plate is printing, or the deadline passed).
@@ -119,6 +121,7 @@ class Daemon : public PrinterSessionListener {
   boost::asio::steady_timer tick_timer_;
   RpcMethods methods_;
   std::unique_ptr<ControlServer> server_;
+  std::unique_ptr<HttpServer> http_;  // when the configuration has http:
   SystemdNotifier notifier_;
   JobQueue jobs_;
   std::map<std::string, std::unique_ptr<PrinterSession>> sessions_;

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <boost/asio/ip/address.hpp>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -49,7 +50,9 @@ class Parser {
     if (!root.IsMap())
       throw InputError(fmt::format("{}:{}: the configuration must be a mapping of key: value",
                                    source_, line(root)));
-    auto keys = check_keys(root, "", {"state_dir", "socket", "group", "log_level", "printers"});
+    auto keys =
+        check_keys(root, "", {"state_dir", "socket", "group", "log_level", "printers", "http"});
+    if (auto node = keys.find("http"); node != keys.end()) config.http = parse_http(node->second);
     if (auto node = keys.find("state_dir"); node != keys.end())
       config.state_dir = path_value(node->second, "state_dir");
     if (auto node = keys.find("socket"); node != keys.end())
@@ -174,6 +177,50 @@ class Parser {
     if (node.IsSequence()) return "a list";
     if (node.IsMap()) return "a mapping";
     return "nothing";
+  }
+
+  HttpEndpoint endpoint(const YAML::Node& node, const std::string& key) {
+    const std::string text = string_value(node, key);
+    const auto colon = text.rfind(':');
+    if (colon == std::string::npos || colon + 1 == text.size())
+      throw error(node, key, fmt::format("'{}' is not ADDRESS:PORT (127.0.0.1:8090)", text));
+    HttpEndpoint out;
+    out.address = text.substr(0, colon);
+    if (out.address.size() > 2 && out.address.front() == '[' && out.address.back() == ']')
+      out.address = out.address.substr(1, out.address.size() - 2);
+    boost::system::error_code failed;
+    const auto address = boost::asio::ip::make_address(out.address, failed);
+    if (failed) throw error(node, key, fmt::format("'{}' is not an IP address", out.address));
+    const std::string port = text.substr(colon + 1);
+    if (port.size() > 5 ||
+        !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+        std::stoul(port) > 65535)
+      throw error(node, key, fmt::format("'{}' is not a port (0 to 65535)", port));
+    out.port = static_cast<unsigned short>(std::stoul(port));
+    out.loopback = address.is_loopback();
+    return out;
+  }
+
+  HttpConfig parse_http(const YAML::Node& node) {
+    if (!node.IsMap())
+      throw error(node, "http", "expected a mapping with listen (and trust_loopback, api_keys)");
+    HttpConfig http;
+    http.line_in_file = line(node);
+    auto keys = check_keys(node, "http", {"listen", "trust_loopback", "api_keys"});
+    auto listen = keys.find("listen");
+    if (listen == keys.end()) throw error(node, "http.listen", "required, but missing");
+    if (listen->second.IsSequence()) {
+      for (std::size_t k = 0; k < listen->second.size(); ++k)
+        http.listen.push_back(endpoint(listen->second[k], fmt::format("http.listen[{}]", k)));
+    } else {
+      http.listen.push_back(endpoint(listen->second, "http.listen"));
+    }
+    if (http.listen.empty()) throw error(listen->second, "http.listen", "no address listed");
+    if (auto item = keys.find("trust_loopback"); item != keys.end())
+      http.trust_loopback = bool_value(item->second, "http.trust_loopback");
+    if (auto item = keys.find("api_keys"); item != keys.end())
+      http.api_keys = path_value(item->second, "http.api_keys");
+    return http;
   }
 
   PrinterConfig parse_printer(const YAML::Node& node, const std::string& prefix) {

@@ -50,6 +50,21 @@ struct PrinterConfig {
   int line_in_file = 0;
 };
 
+// One address the web server listens on: "127.0.0.1:8090", "[::1]:8090", "0.0.0.0:8090".
+struct HttpEndpoint {
+  std::string address;      // as written, without brackets
+  unsigned short port = 0;  // 0: any free port (daemon.info says which)
+  bool loopback = false;
+};
+
+// `http:`: zipfabd's web server (docs/web.md). Off when the key is absent.
+struct HttpConfig {
+  std::vector<HttpEndpoint> listen;
+  bool trust_loopback = false;     // requests from 127.0.0.1 / ::1 need no API key
+  std::filesystem::path api_keys;  // "" = <state_dir>/api-keys
+  int line_in_file = 0;
+};
+
 struct DaemonConfig {
   std::filesystem::path source;  // the file read ("" for text)
   std::vector<PrinterConfig> printers;
@@ -57,6 +72,7 @@ struct DaemonConfig {
   std::filesystem::path socket_path = "/run/zipfab/zipfabd.sock";
   std::string group = "zipfab";  // "" = the daemon's own group, no chown
   std::string log_level = "info";
+  std::optional<HttpConfig> http;
 
   // Throws zipfab::InputError "FILE:LINE: key 'x': ..." (unknown keys, missing keys, bad values,
   // duplicate printer names, unknown profiles are checked by the daemon at start).

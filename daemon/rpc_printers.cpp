@@ -30,6 +30,7 @@ nlohmann::json Daemon::daemon_info(const RpcCall&) {
           {"uptime_s", std::chrono::duration<double>(Clock::now() - started_).count()},
           {"state_dir", config_.state_dir.string()},
           {"socket", config_.socket_path.string()},
+          {"http", http_ ? nlohmann::json(http_->endpoints()) : nlohmann::json(nullptr)},
           {"printers", config_.printers.size()},
           {"jobs", jobs_.size()},
           {"methods", methods_.names()}};

@@ -12,6 +12,13 @@ group: zipfab
 # trace | debug | info | warn | error
 log_level: info
 
+# The web server (docs/web.md): off without this key. Beyond loopback it starts only once an API
+# key exists (`sudo zipfab api-key create NAME`); put TLS in front with a reverse proxy.
+# http:
+#   listen: [127.0.0.1:8090]   # ADDRESS:PORT, one or a list ("0.0.0.0:8090": every interface)
+#   trust_loopback: false      # true: requests from this machine need no key
+#   api_keys: /var/lib/zipfab/api-keys   # the default: <state_dir>/api-keys
+
 printers:
   # A real printer on USB. Prefer a stable path: /dev/serial/by-id/usb-..., or usb:<serial
   # number> (`zipfab ports` lists both), over /dev/ttyACM0, which can change at replug.

@@ -137,6 +137,37 @@ TEST(DaemonConfig, MissingFile) {
   }
 }
 
+TEST(DaemonConfig, HttpListensWhereItSays) {
+  const auto config = DaemonConfig::parse(
+      "http:\n  listen: [127.0.0.1:8090, \"[::1]:8091\", 0.0.0.0:80]\n  trust_loopback: true\n"
+      "  api_keys: keys\n" +
+          one_printer(""),
+      "/etc/zipfab/zipfabd.yaml");
+  ASSERT_TRUE(config.http.has_value());
+  ASSERT_EQ(config.http->listen.size(), 3u);
+  EXPECT_EQ(config.http->listen[0].address, "127.0.0.1");
+  EXPECT_EQ(config.http->listen[0].port, 8090);
+  EXPECT_TRUE(config.http->listen[0].loopback);
+  EXPECT_EQ(config.http->listen[1].address, "::1");
+  EXPECT_TRUE(config.http->listen[1].loopback);
+  EXPECT_FALSE(config.http->listen[2].loopback);
+  EXPECT_TRUE(config.http->trust_loopback);
+  EXPECT_EQ(config.http->api_keys, "/etc/zipfab/keys");  // relative to the file
+  EXPECT_FALSE(DaemonConfig::parse(one_printer(""), "c.yaml").http.has_value());
+
+  const std::string f = "/etc/zipfab/zipfabd.yaml:";
+  EXPECT_EQ(error_of("http: {listen: localhost:80}\n" + one_printer("")),
+            f + "1: key 'http.listen': 'localhost' is not an IP address");
+  EXPECT_EQ(error_of("http: {listen: 127.0.0.1:99999}\n" + one_printer("")),
+            f + "1: key 'http.listen': '99999' is not a port (0 to 65535)");
+  EXPECT_EQ(error_of("http: {listen: 127.0.0.1}\n" + one_printer("")),
+            f + "1: key 'http.listen': '127.0.0.1' is not ADDRESS:PORT (127.0.0.1:8090)");
+  EXPECT_EQ(error_of("http: {tls: on, listen: 127.0.0.1:1}\n" + one_printer("")),
+            f + "1: key 'http.tls': unknown key");
+  EXPECT_EQ(error_of("http: {trust_loopback: true}\n" + one_printer("")),
+            f + "1: key 'http.listen': required, but missing");
+}
+
 TEST(DaemonConfig, ErrorsNameFileLineAndKey) {
   const std::string f = "/etc/zipfab/zipfabd.yaml:";
   EXPECT_EQ(error_of(one_printer("")), "no error");

@@ -49,6 +49,12 @@ class DaemonFixture {
         << "printers:\n"
         << printers_yaml;
   }
+  // Adds top-level keys to the configuration (before start()).
+  void append_config(const std::string& yaml) const {
+    std::ofstream out(config_, std::ios::app);
+    out << yaml;
+  }
+
   ~DaemonFixture() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);

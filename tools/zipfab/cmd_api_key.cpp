@@ -2,8 +2,13 @@
 // authenticate with, in the key file beside the daemon's state (docs/web.md). Edits the file
 // directly (it runs where zipfabd runs, as root or as the daemon's user); the daemon reads it
 // again on every login.
+#include <pwd.h>
+#include <unistd.h>
+
 #include <ctime>
+#include <filesystem>
 #include <iostream>
+#include <stdexcept>
 
 #include "core/input_error.hpp"
 #include "daemon/api_key_store.hpp"
@@ -20,13 +25,29 @@ struct ApiKeyOptions {
   std::string name;
 };
 
-daemon::ApiKeyStore store_of(const ApiKeyOptions& options) {
+// The key file's directory, made when zipfabd has not run yet (a key must exist before it may
+// listen beyond loopback); made by root, it goes to the daemon's user, as systemd's
+// StateDirectory= would make it, so that the file saved in it is the daemon's too.
+void make_state_dir(const std::filesystem::path& dir) {
+  if (std::filesystem::exists(dir)) return;
+  std::filesystem::create_directories(dir);
+  if (::geteuid() != 0) return;
+  if (const struct passwd* user = ::getpwnam("zipfab"))
+    if (::chown(dir.c_str(), user->pw_uid, user->pw_gid) != 0)
+      throw std::runtime_error(dir.string() + ": cannot give it to the zipfab user");
+}
+
+daemon::ApiKeyStore store_of(const ApiKeyOptions& options, bool for_writing) {
   const auto config = daemon::DaemonConfig::load(options.config);
-  return daemon::ApiKeyStore::load(daemon::ApiKeyStore::default_path(config));
+  const auto file = config.http && !config.http->api_keys.empty()
+                        ? config.http->api_keys
+                        : daemon::ApiKeyStore::default_path(config);
+  if (for_writing) make_state_dir(file.parent_path());
+  return daemon::ApiKeyStore::load(file);
 }
 
 int create(const ApiKeyOptions& options) {
-  auto store = store_of(options);
+  auto store = store_of(options, true);
   const std::string key = store.create(options.name, std::time(nullptr));
   store.save();
   std::cout << key << "\n";
@@ -37,7 +58,7 @@ int create(const ApiKeyOptions& options) {
 }
 
 int revoke(const ApiKeyOptions& options) {
-  auto store = store_of(options);
+  auto store = store_of(options, true);
   if (!store.revoke(options.name))
     throw InputError(store.file().string() + ": no key named '" + options.name + "'");
   store.save();
@@ -46,7 +67,7 @@ int revoke(const ApiKeyOptions& options) {
 }
 
 int list(const ApiKeyOptions& options) {
-  const auto store = store_of(options);
+  const auto store = store_of(options, false);
   std::vector<std::vector<std::string>> rows{{"NAME", "CREATED"}};
   for (const auto& entry : store.entries()) rows.push_back({entry.name, entry.created});
   std::cout << table_text(rows);
