@@ -182,6 +182,15 @@ printers:
     material: pla
     sim: {time_scale: 0.05, heat_time_scale: 0.05}
 """, "two-printers")
+    put("fuzz_daemon_config", """state_dir: /tmp/zipfab-fuzz
+socket: /tmp/zipfab-fuzz.sock
+http:
+  listen: [127.0.0.1:8090, "[::1]:0"]
+  trust_loopback: true
+  api_keys: keys
+printers:
+  - {name: sim, port: sim, profile: generic-marlin, material: pla}
+""", "http")
 
 
 def journal(work):
