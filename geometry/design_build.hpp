@@ -21,7 +21,8 @@ struct DesignPrint {
   int number = 0;               // 1-based; the files are plate-<number>.*
   profiles::Settings settings;  // this plate's own (a connector plate: 100 % infill, no pause)
   // The plate's parts in bed coordinates (bottom at Z 0), in print order, each named for
-  // messages ("plate-2 tooth 14"); made when the plate is written, not when it is built.
+  // messages ("plate-2 tooth 14"); made when the plate is written, not when it is built. The
+  // plate loop slices them where they are (center_part false, whatever `settings` say).
   std::function<std::vector<TriangleMesh>()> parts;
   // The kind's fields for this plate in design.manifest.json's plates[] (segments, box, ...).
   nlohmann::json manifest = nlohmann::json::object();

@@ -49,6 +49,28 @@ std::string DesignReader::text(const YAML::Node& node, const std::string& key) c
   return node.Scalar();
 }
 
+namespace {
+
+bool whole_in(double value, int low, int high) {
+  return value == std::floor(value) && value >= low && value <= high;
+}
+
+}  // namespace
+
+int DesignReader::integer(const YAML::Node& node, const std::string& key, int low, int high) const {
+  const double value = real(node, key);
+  if (!whole_in(value, low, high))
+    fail(node, key, fmt::format("{} is not a whole number in {} … {}", value, low, high));
+  return static_cast<int>(value);
+}
+
+bool DesignReader::flag(const YAML::Node& node, const std::string& key) const {
+  bool value = false;
+  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
+    fail(node, key, "expected true or false");
+  return value;
+}
+
 void DesignReader::reject_unknown(const YAML::Node& map, const std::string& prefix,
                                   const std::set<std::string>& known) const {
   for (const auto& item : map) {
@@ -71,6 +93,21 @@ double DesignReader::real_text(const std::string& text, const std::string& key) 
   }
   if (used != text.size() || !std::isfinite(value))
     throw DesignError(fmt::format("--set {}: '{}' is not a finite number", key, text));
+  return value;
+}
+
+int DesignReader::integer_text(const std::string& text, const std::string& key, int low, int high) {
+  const double value = real_text(text, key);
+  if (!whole_in(value, low, high))
+    throw DesignError(
+        fmt::format("--set {}: {} is not a whole number in {} … {}", key, value, low, high));
+  return static_cast<int>(value);
+}
+
+bool DesignReader::flag_text(const std::string& text, const std::string& key) {
+  bool value = false;
+  if (!YAML::convert<bool>::decode(YAML::Node(text), value))
+    throw DesignError(fmt::format("--set {}: expected true or false", key));
   return value;
 }
 

@@ -32,12 +32,18 @@ class DesignReader {
 
   double real(const YAML::Node& node, const std::string& key) const;       // finite
   std::string text(const YAML::Node& node, const std::string& key) const;  // non-empty scalar
+  // A whole number in [low, high]: "file:line: key: 2.5 is not a whole number in 1 … 3".
+  int integer(const YAML::Node& node, const std::string& key, int low, int high) const;
+  bool flag(const YAML::Node& node, const std::string& key) const;  // true/false, yes/no, on/off
   // Fails on the first key of `map` not in `known`, listing the known ones.
   void reject_unknown(const YAML::Node& map, const std::string& prefix,
                       const std::set<std::string>& known) const;
 
   // The value of --set KEY=TEXT as a finite number; DesignError naming the key.
   static double real_text(const std::string& text, const std::string& key);
+  // The same for a whole number in [low, high], and for a flag as YAML reads one.
+  static int integer_text(const std::string& text, const std::string& key, int low, int high);
+  static bool flag_text(const std::string& text, const std::string& key);
 
  private:
   std::string source_;

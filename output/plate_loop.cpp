@@ -83,8 +83,12 @@ WrittenPlate write_plate(const geometry::DesignPrint& print, const PlateFiles& f
   }
   WrittenPlate plate;
   if (!files.gcode.empty()) {
-    const auto stack = geometry::PlateSlicer::slice(parts, print.settings);
-    plate = write_gcode_to(stack, print.settings, files, printer::Sha256::file_hex(files.stl));
+    // A print's parts are placed on the bed already (DesignPrint::parts): never centred.
+    profiles::Settings settings = print.settings;
+    settings.set(profiles::key::center_part.name, false,
+                 "zipfab design: plates are placed on the bed");
+    const auto stack = geometry::PlateSlicer::slice(parts, settings);
+    plate = write_gcode_to(stack, settings, files, printer::Sha256::file_hex(files.stl));
   }
   plate.number = print.number;
   plate.stl = files.stl.filename().string();

@@ -30,13 +30,10 @@ DesignBuild StructCurveKind::build(const DesignFile& design, const profiles::Set
   auto pipeline =
       std::make_shared<const DesignPipeline>(design.header(), design.body<Design>(), settings);
   DesignBuild build;
-  // Plates are laid out in bed coordinates: the slicer must not centre them.
-  profiles::Settings plate_settings = settings;
-  plate_settings.set("center_part", false, "zipfab design: plates are placed on the bed");
   for (const auto& plate : pipeline->plates()) {
     DesignPrint print;
     print.number = plate.number;
-    print.settings = plate_settings;
+    print.settings = settings;
     print.parts = [pipeline, &plate] { return pipeline->plate_parts(plate); };
     print.manifest = pipeline->plate_manifest(plate);
     build.prints.push_back(std::move(print));

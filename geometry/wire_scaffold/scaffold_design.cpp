@@ -34,21 +34,6 @@ Vec3 unit3(const DesignReader& reader, const YAML::Node& node, const std::string
   return normalized(v);
 }
 
-int whole(const DesignReader& reader, const YAML::Node& node, const std::string& key, int low,
-          int high) {
-  const double value = reader.real(node, key);
-  if (value != std::floor(value) || value < low || value > high)
-    reader.fail(node, key, fmt::format("{} is not a whole number in {} … {}", value, low, high));
-  return static_cast<int>(value);
-}
-
-bool flag(const DesignReader& reader, const YAML::Node& node, const std::string& key) {
-  bool value = false;
-  if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
-    reader.fail(node, key, "expected true or false");
-  return value;
-}
-
 // `nodes: z_max` (or top / z_min / bottom) or `nodes: [i, ...]`, with an optional tol_mm beside.
 NodeSelection selection(const DesignReader& reader, const YAML::Node& map, const std::string& key,
                         const char* nodes_key) {
@@ -77,7 +62,7 @@ NodeSelection selection(const DesignReader& reader, const YAML::Node& map, const
     reader.fail(nodes, nodes_name, "expected z_min, z_max or a non-empty list of node numbers");
   for (std::size_t k = 0; k < nodes.size(); ++k) {
     const std::string item = fmt::format("{}[{}]", nodes_name, k);
-    out.nodes.push_back(whole(reader, nodes[k], item, 0, std::numeric_limits<int>::max()));
+    out.nodes.push_back(reader.integer(nodes[k], item, 0, std::numeric_limits<int>::max()));
     out.node_keys.push_back(reader.where(nodes[k]) + ": " + item);
   }
   return out;
@@ -137,7 +122,7 @@ SectionPlane section(const DesignReader& reader, const YAML::Node& node, const s
     if (!node[required]) reader.fail(node, key + "." + required, "missing (required)");
   plane.point_mm = vector3(reader, node["point"], key + ".point");
   plane.normal = unit3(reader, node["normal"], key + ".normal");
-  if (auto n = node["N"]) plane.points = whole(reader, n, key + ".N", 3, 64);
+  if (auto n = node["N"]) plane.points = reader.integer(n, key + ".N", 3, 64);
   if (auto phase = node["phase_deg"]) plane.phase_deg = reader.real(phase, key + ".phase_deg");
   return plane;
 }
@@ -162,7 +147,7 @@ void parse_explicit(const DesignReader& reader, const YAML::Node& node, Scaffold
       reader.fail(edges[k], key, "expected [a, b], two node numbers");
     const int last = static_cast<int>(nodes.size()) - 1;
     design.edges.push_back(
-        {whole(reader, edges[k][0], key, 0, last), whole(reader, edges[k][1], key, 0, last)});
+        {reader.integer(edges[k][0], key, 0, last), reader.integer(edges[k][1], key, 0, last)});
   }
 }
 
@@ -181,7 +166,7 @@ void parse_scaffold(const DesignReader& reader, ScaffoldDesign& design) {
       reader.reject_unknown(node, "scaffold.auto.", {"target_vertices"});
       if (auto target = node["target_vertices"])
         design.target_vertices = static_cast<std::size_t>(
-            whole(reader, target, "scaffold.auto.target_vertices", 4, 100000));
+            reader.integer(target, "scaffold.auto.target_vertices", 4, 100000));
     }
   } else if (mode == "sections") {
     design.mode = ScaffoldMode::sections;
@@ -274,15 +259,15 @@ void parse_named(const DesignReader& reader, const YAML::Node& apply, ScaffoldDe
     for (const char* required : {"type", "triangle"})
       if (!item[required]) reader.fail(item, key + "." + required, "missing (required)");
     NamedRefinement named;
-    named.type = whole(reader, item["type"], key + ".type", 1, 3);
+    named.type = reader.integer(item["type"], key + ".type", 1, 3);
     const auto triangle = item["triangle"];
     if (!triangle.IsSequence() || triangle.size() != 3)
       reader.fail(triangle, key + ".triangle",
                   "expected [i, j, k]: the node refined, then two of its neighbours");
     const int high = std::numeric_limits<int>::max();
-    named.i = whole(reader, triangle[0], key + ".triangle", 0, high);
-    named.j = whole(reader, triangle[1], key + ".triangle", 0, high);
-    named.k = whole(reader, triangle[2], key + ".triangle", 0, high);
+    named.i = reader.integer(triangle[0], key + ".triangle", 0, high);
+    named.j = reader.integer(triangle[1], key + ".triangle", 0, high);
+    named.k = reader.integer(triangle[2], key + ".triangle", 0, high);
     named.where = reader.where(item) + ": " + key;
     design.named.push_back(named);
   }
@@ -307,7 +292,7 @@ void parse_refine_and_connectors(const DesignReader& reader, ScaffoldDesign& des
       design.rank = *rank;
     }
     if (auto v = refine["max_iters"])
-      design.max_iterations = whole(reader, v, "refine.max_iters", 0, 1000);
+      design.max_iterations = reader.integer(v, "refine.max_iters", 0, 1000);
     if (auto v = refine["pick"]; v && reader.text(v, "refine.pick") != "top")
       reader.fail(v, "refine.pick",
                   "only 'top' (the best-ranked candidate) is built; choose one by hand with "
@@ -321,8 +306,8 @@ void parse_refine_and_connectors(const DesignReader& reader, ScaffoldDesign& des
       if (design.fit_clearance_mm < 0 || design.fit_clearance_mm > 1)
         reader.fail(v, "connectors.fit_clearance_mm", "must be in 0 … 1 mm (the coupon: 0–0.30)");
     }
-    if (auto v = node["emboss"]) design.emboss = flag(reader, v, "connectors.emboss");
-    if (auto v = node["coupon"]) design.coupon = flag(reader, v, "connectors.coupon");
+    if (auto v = node["emboss"]) design.emboss = reader.flag(v, "connectors.emboss");
+    if (auto v = node["coupon"]) design.coupon = reader.flag(v, "connectors.coupon");
   }
 }
 
@@ -390,15 +375,9 @@ bool ScaffoldDesign::apply_set(const std::string& key, const std::string& value)
     if (value.empty()) throw DesignError(fmt::format("--set {}: empty value", key));
     rod_material = value;
   } else if (key == "scaffold.target_vertices") {
-    const double v = DesignReader::real_text(value, key);
-    if (v != std::floor(v) || v < 4 || v > 100000)
-      throw DesignError(fmt::format("--set {}: {} is not a whole number in 4 … 100000", key, v));
-    target_vertices = static_cast<std::size_t>(v);
+    target_vertices = static_cast<std::size_t>(DesignReader::integer_text(value, key, 4, 100000));
   } else if (key == "refine.max_iters") {
-    const double v = DesignReader::real_text(value, key);
-    if (v != std::floor(v) || v < 0 || v > 1000)
-      throw DesignError(fmt::format("--set {}: {} is not a whole number in 0 … 1000", key, v));
-    max_iterations = static_cast<int>(v);
+    max_iterations = DesignReader::integer_text(value, key, 0, 1000);
   } else if (key == "refine.rank") {
     const auto parsed = rank_from(value);
     if (!parsed)
@@ -408,9 +387,7 @@ bool ScaffoldDesign::apply_set(const std::string& key, const std::string& value)
   } else if (key == "connectors.fit_clearance_mm") {
     fit_clearance_mm = DesignReader::real_text(value, key);
   } else if (key == "connectors.coupon") {
-    if (value != "true" && value != "false")
-      throw DesignError(fmt::format("--set {}: expected true or false", key));
-    coupon = value == "true";
+    coupon = DesignReader::flag_text(value, key);
   } else {
     return false;
   }

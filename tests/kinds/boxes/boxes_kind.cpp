@@ -30,8 +30,6 @@ Polygons2 footprint(const BoxSize& box) {
 void add_prints(DesignBuild& build, const BoxesDesign& boxes, const profiles::Settings& settings,
                 std::vector<int>& plate_of) {
   const BuildVolume volume = BuildVolume::from(settings);
-  profiles::Settings plate_settings = settings;
-  plate_settings.set("center_part", false, "boxes: plates are placed on the bed");
   std::map<double, std::vector<int>> by_height;
   for (std::size_t k = 0; k < boxes.boxes.size(); ++k)
     by_height[boxes.boxes[k].height].push_back(static_cast<int>(k));
@@ -46,7 +44,7 @@ void add_prints(DesignBuild& build, const BoxesDesign& boxes, const profiles::Se
              items, {volume.usable_width(), volume.usable_depth()}, volume.bed_margin, 5)) {
       DesignPrint print;
       print.number = static_cast<int>(build.prints.size()) + 1;
-      print.settings = plate_settings;
+      print.settings = settings;
       std::vector<std::pair<BoxSize, Rigid2>> placed;
       nlohmann::json numbers = nlohmann::json::array();
       for (const auto& placement : plate.placements) {
