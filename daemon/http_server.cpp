@@ -86,12 +86,13 @@ struct detail::HttpServerState {
     const bool keep = request.keep_alive();
     const std::string target(request.target());
     const std::string path = target.substr(0, target.find('?'));
+    // Who asks comes first: without a key nothing, not even which paths exist, is told.
+    auto who = authenticate(request, peer);
+    if (auto* refused = std::get_if<Response>(&who)) return std::move(*refused);
     if (path != "/api/version")
       return error_response(http::status::not_found, "no such resource: " + path, version, keep);
     if (request.method() != http::verb::get)
       return error_response(http::status::method_not_allowed, "GET only", version, keep);
-    auto who = authenticate(request, peer);
-    if (auto* refused = std::get_if<Response>(&who)) return std::move(*refused);
     return json_response(
         http::status::ok,
         {{"api", kOctoPrintApi},

@@ -83,15 +83,29 @@ struct Current {
   FrameSolution solution;
 };
 
-// One step at the highest-stress node; the model and solution move on when a candidate is
-// accepted. Returns whether one was.
-bool step(Current& current, const ScaffoldRules& rules, RankBy rank, const std::string& where,
-          RefinementStep& record) {
-  record.node = max_stress_node(current.solution);
+// A step at `node` begins with the figures before it, which stand after it too until a candidate
+// is accepted.
+void begin_step(const Current& current, int node, RefinementStep& record) {
+  record.node = node;
   record.max_stress_before_MPa = max_stress_MPa(current.solution);
   record.compliance_before_Nmm = current.solution.compliance_Nmm;
   record.max_stress_after_MPa = record.max_stress_before_MPa;
   record.compliance_after_Nmm = record.compliance_before_Nmm;
+}
+
+// The model and solution move on to the accepted candidate.
+void accept(Current& current, Evaluated& chosen, RefinementStep& record) {
+  record.max_stress_after_MPa = chosen.result.max_stress_MPa;
+  record.compliance_after_Nmm = chosen.result.compliance_Nmm;
+  current.model = chosen.candidate->model;
+  current.solution = std::move(chosen.solution);
+}
+
+// One step at the highest-stress node; the model and solution move on when a candidate is
+// accepted. Returns whether one was.
+bool step(Current& current, const ScaffoldRules& rules, RankBy rank, const std::string& where,
+          RefinementStep& record) {
+  begin_step(current, max_stress_node(current.solution), record);
   const std::vector<Candidate> candidates =
       candidates_at(current.model, current.solution, record.node, rules);
   std::vector<Evaluated> evaluated;
@@ -106,11 +120,7 @@ bool step(Current& current, const ScaffoldRules& rules, RankBy rank, const std::
   record.compliance_rejections =
       record.chosen >= 0 ? record.chosen : static_cast<int>(record.candidates.size());
   if (record.chosen < 0) return false;
-  Evaluated& chosen = evaluated[record.chosen];
-  record.max_stress_after_MPa = chosen.result.max_stress_MPa;
-  record.compliance_after_Nmm = chosen.result.compliance_Nmm;
-  current.model = chosen.candidate->model;
-  current.solution = std::move(chosen.solution);
+  accept(current, evaluated[record.chosen], record);
   return true;
 }
 
@@ -135,16 +145,11 @@ void apply_named(Current& current, const NamedRefinement& named, const ScaffoldR
           rod_clashes(m.nodes_mm, m.rods, m.section.diameter_mm, candidate->first_link_rod);
       !clashes.empty())
     throw InputError(fmt::format("{}: {}", named.where, clashes.front().what));
-  record.node = named.i;
-  record.max_stress_before_MPa = max_stress_MPa(current.solution);
-  record.compliance_before_Nmm = current.solution.compliance_Nmm;
+  begin_step(current, named.i, record);
   Evaluated chosen = evaluate(*candidate, record.compliance_before_Nmm, where);
   record.candidates = {chosen.result};
   record.chosen = 0;
-  record.max_stress_after_MPa = chosen.result.max_stress_MPa;
-  record.compliance_after_Nmm = chosen.result.compliance_Nmm;
-  current.model = candidate->model;
-  current.solution = std::move(chosen.solution);
+  accept(current, chosen, record);
 }
 
 }  // namespace

@@ -31,18 +31,6 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// InputErrors from the stages become DesignErrors, so that `zipfab design` exits 2 on them.
-template <typename Stage>
-auto as_design_error(Stage&& stage) {
-  try {
-    return stage();
-  } catch (const DesignError&) {
-    throw;
-  } catch (const InputError& error) {
-    throw DesignError(error.what());
-  }
-}
-
 TriangleMesh scaled(const TriangleMesh& mesh, double scale) {
   if (scale == 1) return mesh;
   TriangleMesh out(mesh.source());
@@ -73,9 +61,9 @@ Polygon2 footprint(const TriangleMesh& mesh) {
 }
 
 // The rod nearest to buckling (the largest compression over critical load), or none.
-std::optional<RodBuckling> worst_buckling(const FrameModel& model, const FrameSolution& solution) {
+std::optional<RodBuckling> worst_buckling(const std::vector<RodBuckling>& rods) {
   std::optional<RodBuckling> worst;
-  for (const auto& rod : RodBuckling::of(model, solution))
+  for (const auto& rod : rods)
     if (!worst || rod.ratio() > worst->ratio()) worst = rod;
   return worst;
 }
@@ -86,48 +74,42 @@ ScaffoldPipeline::ScaffoldPipeline(const DesignHeader& header, ScaffoldDesign de
                                    const profiles::Settings& settings,
                                    const profiles::ProfileLoader& loader)
     : header_(header), design_(std::move(design)) {
+  // Every stage's InputError becomes a DesignError, so that `zipfab design` exits 2 on it.
+  try {
+    run(settings, loader);
+  } catch (const DesignError&) {
+    throw;
+  } catch (const InputError& error) {
+    throw DesignError(error.what());
+  }
+}
+
+void ScaffoldPipeline::run(const profiles::Settings& settings,
+                           const profiles::ProfileLoader& loader) {
   auto start = Clock::now();
-  rod_ = as_design_error([&] {
-    try {
-      return profiles::RodMaterial::find(loader, design_.rod_material);
-    } catch (const InputError& error) {
-      throw DesignError(fmt::format("{}: rods.material: {}", where(), error.what()));
-    }
-  });
-  initial_ = as_design_error([&] { return graph(settings); });
+  try {
+    rod_ = profiles::RodMaterial::find(loader, design_.rod_material);
+  } catch (const InputError& error) {
+    throw DesignError(fmt::format("{}: rods.material: {}", where(), error.what()));
+  }
+  initial_ = graph(settings);
   if (repair_) timings_.push_back({"mesh repair", repair_->seconds});
   initial_.section = {design_.rod_diameter_mm, rod_.E_MPa, rod_.G_MPa};
-  as_design_error([&] {
-    apply_supports_and_loads(design_, initial_);
-    return 0;
-  });
+  apply_supports_and_loads(design_, initial_);
   timings_.push_back({"scaffold", seconds_since(start)});
 
   start = Clock::now();
-  report_ = as_design_error([&] {
-    // The analysis fails on a mechanism (too few supports): the ground selection is at fault.
-    return refine(initial_, rod_.yield_MPa, design_.rules, design_.max_iterations,
-                  design_.ground.where, design_.rank, design_.named);
-  });
+  // The analysis fails on a mechanism (too few supports): the ground selection is at fault.
+  report_ = refine(initial_, rod_.yield_MPa, design_.rules, design_.max_iterations,
+                   design_.ground.where, design_.rank, design_.named);
+  buckling_ = RodBuckling::of(report_.model, report_.solution);
   timings_.push_back({"analysis", seconds_since(start)});
 
   start = Clock::now();
-  as_design_error([&] {
-    specs_ = connector_specs(report_.model, design_.fit_clearance_mm, design_.rules.min_angle_deg,
-                             where());
-    cut_lengths_mm_ = CutList::cut_lengths_mm(report_.model, specs_, where());
-    return 0;
-  });
-  print_settings_ = settings;
-  print_settings_.set("mesh_embed", false, "wire_scaffold: connectors embed nothing");
-  print_settings_.set("center_part", false, "zipfab design: plates are placed on the bed");
-  print_settings_.set("wall_count",
-                      std::max<std::int64_t>(3, settings.get(profiles::key::wall_count)),
-                      "wire_scaffold: at least 3 walls round each bore");
-  const bool infill_set =
-      std::any_of(header_.overrides.begin(), header_.overrides.end(),
-                  [](const std::string& o) { return o.rfind("infill_density=", 0) == 0; });
-  if (!infill_set) print_settings_.set("infill_density", 100.0, "wire_scaffold: solid connectors");
+  specs_ = connector_specs(report_.model, design_.fit_clearance_mm, design_.rules.min_angle_deg,
+                           where());
+  cut_lengths_mm_ = CutList::cut_lengths_mm(report_.model, specs_, where());
+  print_settings_ = connector_settings(settings);
   if (design_.coupon)
     coupon_ = ClearanceCoupon::for_rod(design_.rod_diameter_mm);
   else
@@ -139,6 +121,19 @@ ScaffoldPipeline::ScaffoldPipeline(const DesignHeader& header, ScaffoldDesign de
   timings_.push_back({"plates", seconds_since(start)});
 }
 
+// No mesh pause, at least 3 walls round each bore, and solid unless the design's own overrides
+// (`set:`, --set) give an infill.
+profiles::Settings ScaffoldPipeline::connector_settings(const profiles::Settings& settings) {
+  namespace key = profiles::key;
+  profiles::Settings out = settings;
+  out.set(key::mesh_embed.name, false, "wire_scaffold: connectors embed nothing");
+  out.set(key::wall_count.name, std::max<std::int64_t>(3, settings.get(key::wall_count)),
+          "wire_scaffold: at least 3 walls round each bore");
+  if (settings.entry(key::infill_density.name).origin.rfind("--set", 0) != 0)
+    out.set(key::infill_density.name, 100.0, "wire_scaffold: solid connectors");
+  return out;
+}
+
 FrameModel ScaffoldPipeline::graph(const profiles::Settings& settings) {
   if (design_.mode == ScaffoldMode::explicit_graph)
     return scaffold_explicit(design_.nodes_mm, design_.edges, design_.rules,
@@ -148,8 +143,6 @@ FrameModel ScaffoldPipeline::graph(const profiles::Settings& settings) {
   const std::string at = design_.mesh_line > 0
                              ? fmt::format("{}:{}: input.mesh", where(), design_.mesh_line)
                              : where() + ": input.mesh";
-  if (!std::filesystem::exists(file))
-    throw DesignError(fmt::format("{}: {}: no such file", at, file.string()));
   try {
     auto repaired = MeshRepair::load(file.string(), RepairOptions::from(settings));
     repair_ = repaired.report;
@@ -174,10 +167,8 @@ void ScaffoldPipeline::build_connectors() {
 }
 
 void ScaffoldPipeline::pack(const profiles::Settings& settings) {
-  const BuildVolume volume = BuildVolume::from(settings);
-  bed_width_ = volume.bed_width;
-  bed_depth_ = volume.bed_depth;
-  margin_ = volume.bed_margin;
+  volume_ = BuildVolume::from(settings);
+  const BuildVolume& volume = volume_;
   const auto too_tall = [&](double height, const std::string& what) {
     if (height > volume.max_height)
       throw DesignError(fmt::format("{}: {} is {:.1f} mm tall, above the printer's {:g} mm",
@@ -186,9 +177,7 @@ void ScaffoldPipeline::pack(const profiles::Settings& settings) {
   for (std::size_t k = 0; k < connectors_.size(); ++k) {
     const auto& part = connectors_[k];
     too_tall(part.bounding_box().max_z, part.source());
-    PlateItem item;
-    // No item label: the number inside the outline says it, as the hub does.
-    item.label = "";
+    PlateItem item;  // no item label: the number inside the outline says it, as the hub does
     item.pieces.push_back({{footprint(part)}, {0, 0}, std::to_string(specs_[k].node)});
     items_.push_back(std::move(item));
     item_nodes_.push_back(specs_[k].node);
@@ -198,8 +187,8 @@ void ScaffoldPipeline::pack(const profiles::Settings& settings) {
     items_.push_back(coupon_->item());
     item_nodes_.push_back(-1);
   }
-  plates_ = PlatePacker::pack(items_, {volume.usable_width(), volume.usable_depth()}, margin_,
-                              kConnectorGap_mm);
+  plates_ = PlatePacker::pack(items_, {volume.usable_width(), volume.usable_depth()},
+                              volume.bed_margin, kConnectorGap_mm);
 }
 
 std::vector<TriangleMesh> ScaffoldPipeline::plate_parts(const Plate& plate) const {
@@ -224,7 +213,8 @@ std::string ScaffoldPipeline::layout_svg() const {
       coupon_ ? "bores +0.00 to +0.30 mm left to right; bore k has k notches in the front edge"
               : "each outline: a connector seen from above, numbered by its node (embossed on "
                 "the hub)"};
-  return LayoutSvg::render(text, plates_, items_, {bed_width_, bed_depth_, margin_});
+  return LayoutSvg::render(text, plates_, items_,
+                           {volume_.bed_width, volume_.bed_depth, volume_.bed_margin});
 }
 
 std::string ScaffoldPipeline::scaffold_svg() const {
@@ -244,7 +234,7 @@ std::string ScaffoldPipeline::cut_list_csv() const {
 nlohmann::json ScaffoldPipeline::fea_report() const {
   nlohmann::json report = FeaReport::of(report_, rod_.yield_MPa);
   nlohmann::json buckling = nlohmann::json::array();
-  for (const auto& rod : RodBuckling::of(report_.model, report_.solution))
+  for (const auto& rod : buckling_)
     buckling.push_back({{"rod", rod.rod},
                         {"compression_N", rod.compression_N},
                         {"critical_N", rod.critical_N},
@@ -261,7 +251,7 @@ std::string ScaffoldPipeline::labels_svg() const {
 nlohmann::json ScaffoldPipeline::manifest() const {
   using nlohmann::json;
   const FrameModel& m = report_.model;
-  const auto worst = worst_buckling(m, report_.solution);
+  const auto worst = worst_buckling(buckling_);
   json connectors = json::array();
   for (const auto& spec : specs_)
     connectors.push_back({{"node", spec.node},
@@ -328,7 +318,7 @@ std::string ScaffoldPipeline::summary() const {
       report_.steps.size() == 1 ? "" : "s", rod_.yield_MPa, to_string(report_.stop));
   if (report_.max_stress_after_MPa > rod_.yield_MPa)
     out += "  WARNING: the scaffold stays above yield; see fea-report.json\n";
-  if (const auto worst = worst_buckling(m, report_.solution); worst && worst->compression_N > 0)
+  if (const auto worst = worst_buckling(buckling_); worst && worst->compression_N > 0)
     out += fmt::format(
         "  {}rod {} carries {:.0f} N in compression, {:.0f} % of its Euler buckling "
         "load {:.0f} N\n",
@@ -337,14 +327,14 @@ std::string ScaffoldPipeline::summary() const {
   const double total = std::accumulate(cut_lengths_mm_.begin(), cut_lengths_mm_.end(), 0.0);
   out += fmt::format("  rods to cut: {}, {:.0f} mm in all (cutlist.csv)\n", m.rods.size(), total);
   if (coupon_)
-    out += fmt::format(
+    out +=
         "  printing the clearance coupon instead of the connectors: bores +0.00 … +0.30 mm, "
         "left to right, bore k with k notches; set connectors.fit_clearance_mm to the tightest "
-        "bore a rod slides into by hand\n");
+        "bore a rod slides into by hand\n";
   else
-    out +=
-        fmt::format("  {} connectors on {} plate{} ({:.0f} × {:.0f} mm bed)\n", connectors_.size(),
-                    plates_.size(), plates_.size() == 1 ? "" : "s", bed_width_, bed_depth_);
+    out += fmt::format("  {} connectors on {} plate{} ({:.0f} × {:.0f} mm bed)\n",
+                       connectors_.size(), plates_.size(), plates_.size() == 1 ? "" : "s",
+                       volume_.bed_width, volume_.bed_depth);
   return out;
 }
 

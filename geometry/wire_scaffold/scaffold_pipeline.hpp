@@ -13,11 +13,13 @@
 #include <nlohmann/json.hpp>
 
 #include "geometry/design_file.hpp"
+#include "geometry/mesh_check.hpp"
 #include "geometry/plate_packer.hpp"
 #include "geometry/repair_report.hpp"
 #include "geometry/wire_scaffold/clearance_coupon.hpp"
 #include "geometry/wire_scaffold/connector_spec.hpp"
 #include "geometry/wire_scaffold/refinement_loop.hpp"
+#include "geometry/wire_scaffold/rod_buckling.hpp"
 #include "geometry/wire_scaffold/scaffold_design.hpp"
 #include "profiles/rod_material.hpp"
 #include "profiles/settings.hpp"
@@ -31,22 +33,16 @@ class ScaffoldPipeline {
   ScaffoldPipeline(const DesignHeader& header, ScaffoldDesign design,
                    const profiles::Settings& settings, const profiles::ProfileLoader& loader);
 
-  const ScaffoldDesign& design() const { return design_; }
   const profiles::RodMaterial& rod() const { return rod_; }
-  const FrameModel& initial_model() const { return initial_; }  // before refinement
-  const RefinementReport& report() const { return report_; }
   const FrameModel& model() const { return report_.model; }  // the refined scaffold
   const std::vector<ConnectorSpec>& specs() const { return specs_; }
-  const std::vector<double>& cut_lengths_mm() const { return cut_lengths_mm_; }
-  // Each node's connector turned for printing (ConnectorSpec::up_sleeve along +Z, bottom at
-  // z = 0, the node over x = y = 0); empty when the design prints the coupon instead.
+  // Each node's connector as printed: standing on its flat (ConnectorSpec::down_direction along
+  // −Z, bottom at z = 0), the node over x = y = 0; empty when the design prints the coupon.
   const std::vector<TriangleMesh>& connectors() const { return connectors_; }
-  const std::optional<ClearanceCoupon>& coupon() const { return coupon_; }
   const std::vector<Plate>& plates() const { return plates_; }
   // The plates' settings: the design's, with no mesh pause, at least 3 walls and 100 % infill
-  // (unless the design sets infill_density itself), and parts kept where they are placed.
+  // (unless the design's overrides give one).
   const profiles::Settings& print_settings() const { return print_settings_; }
-  const std::optional<RepairReport>& mesh_repair() const { return repair_; }
   const std::vector<std::pair<std::string, double>>& timings() const { return timings_; }
 
   // A plate's parts in bed coordinates, named "plate-<n> connector <node>" (or "... coupon").
@@ -62,6 +58,8 @@ class ScaffoldPipeline {
   std::string summary() const;
 
  private:
+  void run(const profiles::Settings& settings, const profiles::ProfileLoader& loader);
+  static profiles::Settings connector_settings(const profiles::Settings& settings);
   FrameModel graph(const profiles::Settings& settings);
   void build_connectors();
   void pack(const profiles::Settings& settings);
@@ -73,6 +71,7 @@ class ScaffoldPipeline {
   std::optional<RepairReport> repair_;
   FrameModel initial_;
   RefinementReport report_;
+  std::vector<RodBuckling> buckling_;  // of the refined scaffold, per rod
   std::vector<ConnectorSpec> specs_;
   std::vector<double> cut_lengths_mm_;
   std::vector<TriangleMesh> connectors_;
@@ -81,7 +80,7 @@ class ScaffoldPipeline {
   std::vector<int> item_nodes_;  // the node of each item; −1: the coupon
   std::vector<Plate> plates_;
   profiles::Settings print_settings_;
-  double bed_width_ = 0, bed_depth_ = 0, margin_ = 0;
+  BuildVolume volume_;
   std::vector<std::pair<std::string, double>> timings_;
 };
 

@@ -103,9 +103,14 @@ TEST(DesignKindsEndToEnd, AWireScaffoldPrintsItsConnectorPlatesOneAfterAnother) 
       "submitted",          "preparing", "prepared", "started",    "plate-done",
       "awaiting-bed-clear", "confirmed", "started",  "plate-done", "done"};
   EXPECT_EQ(milestones(events), expected);
-  for (int plate : {1, 2})
+  // No plate pauses: neither a mesh pause (a host line "@pause", which file_commands leaves
+  // out) nor the firmware's M601.
+  for (int plate : {1, 2}) {
+    EXPECT_TRUE(job["plates"][plate - 1]["mesh_pause_after_layer"].is_null()) << job.dump();
+    EXPECT_EQ(read_text(plate_gcode(daemon, id, plate)).find("\n@pause"), std::string::npos);
     for (const auto& command : file_commands(plate_gcode(daemon, id, plate)))
       EXPECT_EQ(command.text.find("M601"), std::string::npos);
+  }
   const auto log = daemon.cli("log " + std::to_string(id));
   EXPECT_NE(log.out.find("plates/cutlist.csv (cut-list)"), std::string::npos) << log.out;
 }

@@ -88,6 +88,7 @@ TEST(HttpServer, VersionAnswersTheSlicersConnectionTestOnlyWithAKey) {
   EXPECT_EQ(client.get("/api/version?x=1", key).result(), http::status::ok);
   EXPECT_EQ(client.get("/api/version", key, http::verb::post).result(),
             http::status::method_not_allowed);
+  EXPECT_EQ(client.get("/../../etc/passwd").result(), http::status::unauthorized);
   const auto missing = client.get("/../../etc/passwd", key);
   EXPECT_EQ(missing.result(), http::status::not_found);
   EXPECT_THAT(json::parse(missing.body())["error"].get<std::string>(), HasSubstr("no such"));

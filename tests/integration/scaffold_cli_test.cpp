@@ -16,6 +16,7 @@
 #include "geometry/stl_reader.hpp"
 #include "printer/gcode_reader.hpp"
 #include "printer/gcode_stats.hpp"
+#include "tests/geometry/wire_scaffold/scaffold_test_models.hpp"
 #include "tests/integration/cli_runner.hpp"
 
 using namespace zipfab::test;
@@ -65,19 +66,6 @@ void expect_rules(const json& scaffold, const std::string& name) {
       }
 }
 
-std::vector<std::vector<std::string>> csv_rows(const fs::path& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(read_text(file));
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cells;
-    std::stringstream cellsin(line);
-    for (std::string cell; std::getline(cellsin, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
 // Each plate: its G-code extrudes only inside its STL's box (and the bed), without a pause.
 void expect_plate_matches_its_parts(const fs::path& dir, const json& plate, double bed_x,
                                     double bed_y) {
@@ -125,7 +113,7 @@ TEST(ScaffoldCli, CubeEndsBelowYieldAndItsFilesAgree) {
   const json manifest = json::parse(read_text(dir / "design.manifest.json"));
   std::map<int, double> stop;
   for (const auto& c : manifest["connectors"]) stop[c["node"]] = c["stop_radius_mm"];
-  const auto rows = csv_rows(dir / "cutlist.csv");
+  const auto rows = zipfab::geometry::wire_scaffold::test::csv_rows(read_text(dir / "cutlist.csv"));
   ASSERT_EQ(rows.size(), scaffold["rods"].size() + 1);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"rod", "node_a", "node_b", "centre_to_centre_mm",
                                                "cut_mm", "diameter_mm", "bends"}));

@@ -14,23 +14,10 @@ namespace {
 
 using namespace test;
 
-std::vector<std::vector<std::string>> read_csv(const std::string& text) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::vector<std::string> cells;
-    std::istringstream fields(line);
-    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
 TEST(CutList, OneRowPerRodCutToTheStops) {
   const FrameModel model = cube(150, {0, 0, -10});
   const auto specs = connector_specs(model);
-  const auto rows = read_csv(CutList::of(model, specs, "cube.yaml").render());
+  const auto rows = csv_rows(CutList::of(model, specs, "cube.yaml").render());
   ASSERT_EQ(rows.size(), model.rods.size() + 1);
   EXPECT_EQ(rows[0], (std::vector<std::string>{"rod", "node_a", "node_b", "centre_to_centre_mm",
                                                "cut_mm", "diameter_mm", "bends"}));

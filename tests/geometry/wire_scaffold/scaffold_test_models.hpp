@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <sstream>
 #include <string>
+#include <vector>
 
 #include "core/input_error.hpp"
 #include "geometry/wire_scaffold/frame_model.hpp"
@@ -54,6 +56,20 @@ inline std::string error_message(const std::function<void()>& action) {
   }
   ADD_FAILURE() << "no InputError";
   return "";
+}
+
+// A cut list's rows and cells (no cell of ours is quoted: numbers and node indices only).
+inline std::vector<std::vector<std::string>> csv_rows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
 }
 
 // How often `what` occurs in `text`.
