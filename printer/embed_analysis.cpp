@@ -276,7 +276,7 @@ double plan_bonding(const Analysis& analysis, const Choice& choice, const EmbedO
                                  bonding.start_line));
   report.bonding_layer_height = height;
   const double model_gap = bonding.z() - height - pause.z();
-  if (options.insert_gap) {
+  if (options.insert_gap || (options.gap_when_needed && model_gap < thickness - z_tolerance)) {
     report.gap_inserted = true;
     report.gap_mm = thickness;
     if (model_gap > 0.5 * height)
@@ -301,7 +301,7 @@ double plan_bonding(const Analysis& analysis, const Choice& choice, const EmbedO
   }
   const double flow = (1 + thickness / height) * options.mesh_bond_factor;
   report.bonding_flow = flow;
-  report.bonding_z = bonding.z() + (options.insert_gap ? thickness : 0);
+  report.bonding_z = bonding.z() + (report.gap_inserted ? thickness : 0);
   return flow;
 }
 

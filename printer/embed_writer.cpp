@@ -26,7 +26,7 @@ void EmbedWriter::line(const std::string& line) {
     scale_e(command, move, text);
   else if (name == "G92")
     set_e(command);
-  if (options_.insert_gap && paused_) lift_z(command, line, text);
+  if (report_.gap_inserted && paused_) lift_z(command, line, text);
   if (text != line) ++report_.lines_changed;
   emit(std::move(text));
   if (n_ == pause_.last_extrusion_line) pause_here();

@@ -28,6 +28,7 @@ struct EmbedOptions {
   std::optional<int> after_layer;  // the layer the mesh is laid on, as the file numbers it
   std::optional<double> at_z;      // ... or the top Z of that layer
   bool insert_gap = false;         // lift every later Z by mesh_thickness
+  bool gap_when_needed = false;    // ... only when the model leaves no gap for the mesh there
   FirmwarePauseOptions pause;  // mode host: the "@pause mesh" marker; else the firmware sequence
   double max_height = 200;     // lifted Z must stay below it
   // When set, the firmware flavour of the pause sequence comes from the file if it names one
