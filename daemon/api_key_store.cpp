@@ -42,14 +42,16 @@ bool valid_hash(const std::string& hex) {
 }
 
 // Equal without a timing that says how many leading characters matched.
-bool same_text(std::string_view a, std::string_view b) {
+}  // namespace
+
+bool ApiKeyStore::same_text(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   unsigned char differ = 0;
   for (std::size_t i = 0; i < a.size(); ++i) differ |= static_cast<unsigned char>(a[i] ^ b[i]);
   return differ == 0;
 }
 
-std::string random_hex(std::size_t bytes) {
+std::string ApiKeyStore::random_hex(std::size_t bytes) {
   std::string raw(bytes, '\0');
   for (std::size_t got = 0; got < bytes;) {
     const ssize_t n = ::getrandom(raw.data() + got, bytes - got, 0);
@@ -61,6 +63,8 @@ std::string random_hex(std::size_t bytes) {
   for (unsigned char c : raw) hex += fmt::format("{:02x}", c);
   return hex;
 }
+
+namespace {
 
 void check_mode(const fs::path& file) {
   struct stat status {};
@@ -145,6 +149,13 @@ std::optional<std::string> ApiKeyStore::name_of(std::string_view key) const {
   std::optional<std::string> found;
   for (const auto& entry : entries_)
     if (same_text(entry.sha256_hex, hash)) found = entry.name;
+  return found;
+}
+
+bool ApiKeyStore::holds(std::string_view name, std::string_view sha256_hex) const {
+  bool found = false;
+  for (const auto& entry : entries_)
+    found |= entry.name == name && same_text(entry.sha256_hex, sha256_hex);
   return found;
 }
 

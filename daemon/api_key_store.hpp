@@ -44,6 +44,15 @@ class ApiKeyStore {
   // run as root, it gives the file to the owner of its directory (the daemon's user).
   void save() const;
 
+  // True when the store still holds `name` with the key whose SHA-256 is `sha256_hex` (a web
+  // session made with a key ends when the key is revoked, even if the name gets a new one).
+  bool holds(std::string_view name, std::string_view sha256_hex) const;
+
+  // `bytes` random bytes from the kernel as hex (keys, session tokens).
+  static std::string random_hex(std::size_t bytes);
+  // Compares in time that depends only on the lengths.
+  static bool same_text(std::string_view a, std::string_view b);
+
   const std::vector<ApiKeyEntry>& entries() const { return entries_; }
   const std::filesystem::path& file() const { return file_; }
 

@@ -254,6 +254,11 @@ void Daemon::start_http() {
   options.api_keys =
       config_.http->api_keys.empty() ? ApiKeyStore::default_path(config_) : config_.http->api_keys;
   options.version = ZIPFAB_VERSION;
+  options.state_dir = config_.state_dir;
+  options.max_upload_bytes = static_cast<std::size_t>(config_.http->upload_max_mb) << 20;
+  options.max_sessions = static_cast<std::size_t>(config_.http->max_sessions);
+  // The same method table as the Unix socket: one dispatcher for every transport.
+  options.dispatch = [this](const RpcCall& call) { return dispatch(call); };
   http_ = std::make_unique<HttpServer>(io_, options);
   try {
     http_->start();
@@ -280,16 +285,17 @@ nlohmann::json Daemon::record(JobEntry& entry, const std::string& type, JobStatu
   } else if (before != JobStatus::printing && entry.job.status == JobStatus::printing) {
     entry.printing_since = Clock::now();
   }
-  if (server_) {
-    server_->notify("notify.event", written);
-    if (type != "layer") push_status(entry.job.printer);
-  }
+  if (server_) server_->notify("notify.event", written);
+  if (http_) http_->notify("notify.event", written);
+  if (type != "layer") push_status(entry.job.printer);
   return written;
 }
 
 void Daemon::push_status(const std::string& printer) {
-  if (!server_ || !sessions_.count(printer)) return;
-  server_->notify("notify.status", printer_status_of(printer));
+  if ((!server_ && !http_) || !sessions_.count(printer)) return;
+  const auto status = printer_status_of(printer);
+  if (server_) server_->notify("notify.status", status);
+  if (http_) http_->notify("notify.status", status);
 }
 
 // ---- the queue --------------------------------------------------------------------------------
@@ -370,6 +376,8 @@ void Daemon::on_prepared(long long id, PreparedJob prepared) {
       {"artifacts_dir", std::filesystem::absolute(prepared.artifacts_dir).string()}};
   // What the repair of a mesh job fixed, in the journal (and so in `zipfab log`).
   if (prepared.mesh_repair.is_object()) fields["mesh_repair"] = prepared.mesh_repair;
+  // The pause an uploaded G-code's slicer left, made the mesh pause (docs/web.md).
+  if (prepared.slicer_pause.is_object()) fields["slicer_pause"] = prepared.slicer_pause;
   record(*entry, "prepared", JobStatus::ready, fields);
   if (prepared.plates.empty()) {
     finish_without_prints(*entry);

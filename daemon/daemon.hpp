@@ -90,6 +90,7 @@ class Daemon : public PrinterSessionListener {
   nlohmann::json printers_list(const RpcCall& call);
   nlohmann::json printer_status(const RpcCall& call);
   nlohmann::json printer_status_of(const std::string& printer);
+  static nlohmann::json profiles_list(const RpcCall& call);
   nlohmann::json job_submit(const RpcCall& call);
   nlohmann::json job_list(const RpcCall& call);
   nlohmann::json job_get(const RpcCall& call);

@@ -11,6 +11,7 @@
 #include <map>
 #include <sstream>
 #include <string_view>
+#include <tuple>
 
 #include "core/closest_name.hpp"
 #include "core/excerpt.hpp"
@@ -203,10 +204,13 @@ class Parser {
 
   HttpConfig parse_http(const YAML::Node& node) {
     if (!node.IsMap())
-      throw error(node, "http", "expected a mapping with listen (and trust_loopback, api_keys)");
+      throw error(node, "http",
+                  "expected a mapping with listen (and trust_loopback, api_keys, upload_max_mb, "
+                  "max_sessions)");
     HttpConfig http;
     http.line_in_file = line(node);
-    auto keys = check_keys(node, "http", {"listen", "trust_loopback", "api_keys"});
+    auto keys = check_keys(
+        node, "http", {"listen", "trust_loopback", "api_keys", "upload_max_mb", "max_sessions"});
     auto listen = keys.find("listen");
     if (listen == keys.end()) throw error(node, "http.listen", "required, but missing");
     if (listen->second.IsSequence()) {
@@ -220,6 +224,15 @@ class Parser {
       http.trust_loopback = bool_value(item->second, "http.trust_loopback");
     if (auto item = keys.find("api_keys"); item != keys.end())
       http.api_keys = path_value(item->second, "http.api_keys");
+    for (auto [name, into, most] : {std::tuple{"upload_max_mb", &http.upload_max_mb, 100000ULL},
+                                    std::tuple{"max_sessions", &http.max_sessions, 10000ULL}}) {
+      auto item = keys.find(name);
+      if (item == keys.end()) continue;
+      const std::string key = std::string("http.") + name;
+      *into = count_value(item->second, key);
+      if (*into < 1 || *into > most)
+        throw error(item->second, key, fmt::format("must be 1 to {} (is {})", most, *into));
+    }
     return http;
   }
 

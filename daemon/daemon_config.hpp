@@ -60,8 +60,10 @@ struct HttpEndpoint {
 // `http:`: zipfabd's web server (docs/web.md). Off when the key is absent.
 struct HttpConfig {
   std::vector<HttpEndpoint> listen;
-  bool trust_loopback = false;     // requests from 127.0.0.1 / ::1 need no API key
-  std::filesystem::path api_keys;  // "" = <state_dir>/api-keys
+  bool trust_loopback = false;        // requests from 127.0.0.1 / ::1 need no API key
+  std::filesystem::path api_keys;     // "" = <state_dir>/api-keys
+  std::uint64_t upload_max_mb = 200;  // POST /api/files/local beyond: 413
+  std::uint64_t max_sessions = 16;    // logged-in browsers; one more is refused (503)
   int line_in_file = 0;
 };
 

@@ -12,8 +12,10 @@
 #include "output/plate_loop.hpp"
 #include "printer/gcode_source.hpp"
 #include "printer/line_protocol.hpp"
+#include "printer/mesh_embedder.hpp"
 #include "printer/print_hash.hpp"
 #include "printer/print_manifest.hpp"
+#include "printer/slicer_pause.hpp"
 #include "profiles/profile_loader.hpp"
 
 namespace zipfab::daemon {
@@ -97,16 +99,51 @@ PreparedJob prepare_mesh(const std::filesystem::path& input, const nlohmann::jso
   return prepared;
 }
 
-std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
-                                     const nlohmann::json& options, const PrinterConfig& printer,
-                                     AtomicOutput& out) {
+// When the job asks for it (uploads from a slicer) and the printer has a mesh: the M601 or
+// ";ZIPFAB_MESH" the slicer left becomes zipfab's mesh pause with the bonding layer after it,
+// written to `plate`. Returns the report for the journal, or null when there is no such pause.
+nlohmann::json embed_slicer_pause(const std::filesystem::path& input, const nlohmann::json& options,
+                                  const profiles::Settings& settings,
+                                  const std::filesystem::path& plate) {
+  if (!options.value("slicer_pause", false) || !settings.get(profiles::key::mesh_embed))
+    return nullptr;
+  std::ifstream scan(input, std::ios::binary);
+  const auto mark = printer::SlicerPause::find(scan);
+  if (!mark) return nullptr;
+  const auto stripped = plate.string() + ".slicer";
+  {
+    std::ifstream in(input, std::ios::binary);
+    std::ofstream out(stripped, std::ios::binary);
+    printer::SlicerPause::strip(in, out, *mark);
+    if (!out.flush()) throw std::runtime_error("cannot write " + stripped);
+  }
+  auto embed = printer::EmbedOptions::from_settings(settings);
+  embed.at_z = mark->layer_z_mm;
+  // A slicer's model rarely leaves room for the mesh: lift what follows by its thickness then.
+  embed.gap_when_needed = true;
+  std::ifstream in(stripped, std::ios::binary);
+  std::ofstream out(plate, std::ios::binary);
+  const auto report = printer::MeshEmbedder(embed).embed(in, out);
+  if (!out.flush()) throw std::runtime_error("cannot write " + plate.string());
+  std::filesystem::remove(stripped);
+  return {{"line", mark->line},
+          {"what", mark->what},
+          {"z", mark->layer_z_mm},
+          {"embed", report.to_json()}};
+}
+
+PreparedJob prepare_gcode(const std::filesystem::path& input, const nlohmann::json& options,
+                          const PrinterConfig& printer, AtomicOutput& out) {
   const auto settings = JobPreparer::settings_for(options, printer);
   const printer::LineProtocol protocol(
       static_cast<std::size_t>(settings.get(profiles::key::max_line_bytes)));
   // Checked before anything is copied: a line too long for the firmware names its line.
-  const auto scan = printer::GcodeSource::scan(input, protocol);
+  printer::GcodeSource::scan(input, protocol);
   const std::string stem = plate_stem(1);
-  std::filesystem::copy_file(input, out.path(stem + ".gcode"));
+  PreparedJob prepared;
+  prepared.slicer_pause = embed_slicer_pause(input, options, settings, out.path(stem + ".gcode"));
+  if (prepared.slicer_pause.is_null()) std::filesystem::copy_file(input, out.path(stem + ".gcode"));
+  const auto scan = printer::GcodeSource::scan(out.path(stem + ".gcode"), protocol);
   // A G-code job has no layer stack: its manifest holds what the streamer needs (settings).
   nlohmann::json manifest;
   manifest["generator"] = "zipfabd";
@@ -115,6 +152,7 @@ std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
   manifest["layer_count"] = scan.layers;
   manifest["gcode_lines"] = scan.file_lines;
   manifest["settings"] = printer::PrintManifest::settings_json(settings);
+  if (!prepared.slicer_pause.is_null()) manifest["slicer_pause"] = prepared.slicer_pause;
   const std::string manifest_name = printer::PrintManifest::file_name(stem);
   out.write_text(manifest_name, manifest.dump(2) + "\n");
 
@@ -124,7 +162,10 @@ std::vector<PlateInfo> prepare_gcode(const std::filesystem::path& input,
   plate.manifest = "plates/" + manifest_name;
   plate.layers = scan.layers;
   plate.commands = scan.commands;
-  return {plate};
+  if (!prepared.slicer_pause.is_null())
+    plate.mesh_pause_after_layer = prepared.slicer_pause["embed"]["pause"].value("layer", -1);
+  prepared.plates = {plate};
+  return prepared;
 }
 
 }  // namespace
@@ -155,7 +196,7 @@ PreparedJob JobPreparer::prepare(JobKind kind, const std::filesystem::path& inpu
       prepared = prepare_mesh(input, options, printer, out);
       break;
     case JobKind::gcode:
-      prepared.plates = prepare_gcode(input, options, printer, out);
+      prepared = prepare_gcode(input, options, printer, out);
       break;
   }
   out.commit();

@@ -19,6 +19,9 @@ struct PreparedJob {
   std::vector<ArtifactInfo> artifacts;  // files relative to the job directory
   std::filesystem::path artifacts_dir;  // <job_dir>/plates
   nlohmann::json mesh_repair;           // a mesh job's geometry::RepairReport; null otherwise
+  // A G-code job whose slicer left a pause for the mesh (option slicer_pause): what was found and
+  // the MeshEmbedder report of the bonding layer put after it; null otherwise.
+  nlohmann::json slicer_pause;
 };
 
 class JobPreparer {

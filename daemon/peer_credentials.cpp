@@ -63,7 +63,15 @@ bool PeerCredentials::allowed(gid_t group) const {
   return false;
 }
 
+PeerCredentials PeerCredentials::web(std::string key_name, std::string address) {
+  PeerCredentials peer;
+  peer.user = std::move(key_name);
+  peer.web_address = std::move(address);
+  return peer;
+}
+
 nlohmann::json PeerCredentials::to_json() const {
+  if (!web_address.empty()) return {{"name", user}, {"via", "web"}, {"address", web_address}};
   return {{"pid", pid}, {"uid", uid}, {"gid", gid}, {"name", user}};
 }
 

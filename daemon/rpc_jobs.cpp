@@ -176,6 +176,11 @@ nlohmann::json submit_options(const RpcCall& call) {
     }
     options["set"] = *it;
   }
+  if (auto it = call.params.find("slicer_pause"); it != call.params.end() && !it->is_null()) {
+    if (!it->is_boolean())
+      throw RpcError(rpc_code::invalid_params, "slicer_pause: expected true or false");
+    if (it->get<bool>()) options["slicer_pause"] = true;
+  }
   return options;
 }
 

@@ -9,6 +9,8 @@
 #include "daemon/rpc_error.hpp"
 #include "daemon/rpc_params.hpp"
 #include "daemon/utc_time.hpp"
+#include "profiles/profile_loader.hpp"
+#include "profiles/setting_keys.hpp"
 
 namespace zipfab::daemon {
 
@@ -22,6 +24,31 @@ void Daemon::register_printer_methods() {
   methods_.add("daemon.info", [this](const RpcCall& call) { return daemon_info(call); });
   methods_.add("printers.list", [this](const RpcCall& call) { return printers_list(call); });
   methods_.add("printer.status", [this](const RpcCall& call) { return printer_status(call); });
+  methods_.add("profiles.list", [](const RpcCall& call) { return profiles_list(call); });
+}
+
+// The profiles a job may name (the web page's mesh and material choosers): name and what it is.
+nlohmann::json Daemon::profiles_list(const RpcCall& call) {
+  const std::string kind = param_string(call, "kind", true);
+  if (kind != "mesh" && kind != "material" && kind != "printer")
+    throw RpcError(rpc_code::invalid_params,
+                   fmt::format("kind: '{}' is not mesh, material or printer", excerpt(kind)));
+  const profiles::ProfileLoader loader;
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& name : loader.available(kind)) {
+    std::string description = name;
+    if (kind == "mesh") {
+      try {
+        profiles::ProfileChoice choice;
+        choice.mesh = name;
+        description = loader.load(choice).get(profiles::key::mesh_name);
+      } catch (const std::exception& error) {
+        description = fmt::format("{} (cannot be read: {})", name, excerpt(error.what(), 160));
+      }
+    }
+    list.push_back({{"name", name}, {"description", description}});
+  }
+  return {{"profiles", list}};
 }
 
 nlohmann::json Daemon::daemon_info(const RpcCall&) {

@@ -196,6 +196,7 @@ class DaemonFixture {
   const std::filesystem::path& state() const { return state_; }
   const std::filesystem::path& socket() const { return socket_; }
   const std::filesystem::path& config() const { return config_; }
+  const std::filesystem::path& state_dir() const { return state_; }
   pid_t pid() const { return pid_; }
   std::string log() const { return read_text(dir_ / "zipfabd.log"); }
 

@@ -84,7 +84,7 @@ TEST(HttpServer, VersionAnswersTheSlicersConnectionTestOnlyWithAKey) {
   EXPECT_THAT(version["text"].get<std::string>(), HasSubstr("zipfab"));
   // Keep-alive: the same connection answers again, and refuses what it must.
   EXPECT_EQ(client.get("/api/version").result(), http::status::unauthorized);
-  EXPECT_EQ(client.get("/api/version", key + "0").result(), http::status::forbidden);
+  EXPECT_EQ(client.get("/api/version", key + "0").result(), http::status::unauthorized);
   EXPECT_EQ(client.get("/api/version?x=1", key).result(), http::status::ok);
   EXPECT_EQ(client.get("/api/version", key, http::verb::post).result(),
             http::status::method_not_allowed);
@@ -95,7 +95,7 @@ TEST(HttpServer, VersionAnswersTheSlicersConnectionTestOnlyWithAKey) {
   // A revoked key is refused at once: the key file is read for every request.
   ASSERT_EQ(run_zipfab("api-key revoke prusaslicer --config " + daemon.config().string()).exit_code,
             0);
-  EXPECT_EQ(client.get("/api/version", key).result(), http::status::forbidden);
+  EXPECT_EQ(client.get("/api/version", key).result(), http::status::unauthorized);
 }
 
 TEST(HttpServer, BrokenRequestsGetA4xxAndTheDaemonGoesOn) {
