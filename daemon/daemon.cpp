@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 
@@ -255,6 +256,10 @@ void Daemon::start_http() {
       config_.http->api_keys.empty() ? ApiKeyStore::default_path(config_) : config_.http->api_keys;
   options.version = ZIPFAB_VERSION;
   options.state_dir = config_.state_dir;
+  if (const char* web_dir = std::getenv("ZIPFAB_WEB_DIR"); web_dir != nullptr && *web_dir != 0) {
+    options.web_dir = web_dir;
+    spdlog::warn("http: serving the page from {} (ZIPFAB_WEB_DIR), not the built-in one", web_dir);
+  }
   options.max_upload_bytes = static_cast<std::size_t>(config_.http->upload_max_mb) << 20;
   options.max_sessions = static_cast<std::size_t>(config_.http->max_sessions);
   // The same method table as the Unix socket: one dispatcher for every transport.

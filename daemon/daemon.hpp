@@ -91,6 +91,7 @@ class Daemon : public PrinterSessionListener {
   nlohmann::json printer_status(const RpcCall& call);
   nlohmann::json printer_status_of(const std::string& printer);
   static nlohmann::json profiles_list(const RpcCall& call);
+  nlohmann::json bed_size_of(const std::string& printer);
   nlohmann::json job_submit(const RpcCall& call);
   nlohmann::json job_list(const RpcCall& call);
   nlohmann::json job_get(const RpcCall& call);
@@ -127,6 +128,7 @@ class Daemon : public PrinterSessionListener {
   JobQueue jobs_;
   std::map<std::string, std::unique_ptr<PrinterSession>> sessions_;
   std::map<std::string, bool> bed_clear_;
+  std::map<std::string, nlohmann::json> bed_size_mm_;  // printer -> [width, depth] or null
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_watchdog_{};
   std::chrono::steady_clock::time_point stop_deadline_{};

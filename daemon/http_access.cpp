@@ -54,6 +54,10 @@ std::variant<WebClient, Response> detail::HttpServerState::authenticate(const He
     return error_response(http::status::internal_server_error,
                           "the key file cannot be read; see zipfabd's log", version, false);
   }
+  // Two keys, or two cookies: which one counts would depend on who reads the header.
+  if (header.count("X-Api-Key") > 1 || header.count(http::field::cookie) > 1)
+    return error_response(http::status::bad_request, "more than one X-Api-Key or Cookie header",
+                          version, false);
   if (const auto key = header["X-Api-Key"]; !key.empty()) {
     const auto name = store.name_of(std::string(key));
     if (!name) return error_response(http::status::unauthorized, "invalid API key", version, keep);

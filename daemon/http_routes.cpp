@@ -5,6 +5,8 @@
 
 #include <cctype>
 #include <cstdio>
+#include <fstream>
+#include <iterator>
 
 #include "core/excerpt.hpp"
 #include "daemon/http_server_state.hpp"
@@ -127,6 +129,10 @@ std::optional<Reply> detail::HttpServerState::route_public(const Request& reques
                                                            const tcp::endpoint& peer) {
   const std::string path = target_path(sv(request.target()));
   if (path == "/api/login") return login(request, peer);
+  // Browsers ask for it on their own; a 401 for it would only fill the console.
+  if (path == "/favicon.ico")
+    return error_response(http::status::not_found, "no icon", request.version(),
+                          request.keep_alive());
   if (request.method() != http::verb::get && request.method() != http::verb::head) return {};
   const std::string file = path == "/" ? "/index.html" : path;
   for (const auto& asset : web_assets()) {
@@ -139,7 +145,12 @@ std::optional<Reply> detail::HttpServerState::route_public(const Request& reques
     response.set("X-Content-Type-Options", "nosniff");
     response.set("Referrer-Policy", "same-origin");
     response.keep_alive(request.keep_alive());
-    if (request.method() == http::verb::get) response.body() = std::string(asset.body);
+    std::string body(asset.body);
+    if (!options.web_dir.empty()) {
+      std::ifstream in(options.web_dir / file.substr(1), std::ios::binary);
+      if (in) body.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    if (request.method() == http::verb::get) response.body() = std::move(body);
     response.prepare_payload();
     return response;
   }

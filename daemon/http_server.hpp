@@ -34,6 +34,9 @@ struct HttpServerOptions {
   std::chrono::seconds session_idle{12 * 3600};   // a session unused this long ends
   std::chrono::milliseconds idle_timeout{30000};  // a connection silent this long is closed
   std::string version;                            // zipfab's, in /api/version's text
+  // The page's files from this folder instead of the built-in ones ($ZIPFAB_WEB_DIR: for work on
+  // the page without a rebuild); only names of web_assets() are served from it.
+  std::filesystem::path web_dir;
   // The daemon's method table (RpcMethods::dispatch); throws RpcError. Called on the event loop.
   RpcHandler dispatch;
 };

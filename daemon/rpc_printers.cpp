@@ -1,5 +1,6 @@
 // Daemon: the control protocol's printer methods (daemon.info, printers.list, printer.status).
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 
 #include <cmath>
 
@@ -84,10 +85,26 @@ std::string Daemon::printer_param(const RpcCall& call, bool required) {
   return name;
 }
 
+// [width, depth] of the printer's bed from its profile (the page's layer preview), read once.
+nlohmann::json Daemon::bed_size_of(const std::string& name) {
+  auto [it, added] = bed_size_mm_.try_emplace(name, nullptr);
+  if (!added) return it->second;
+  if (const auto* printer = config_.printer(name)) {
+    try {
+      const auto settings = JobPreparer::settings_for(nlohmann::json::object(), *printer);
+      it->second = {settings.get(profiles::key::bed_width), settings.get(profiles::key::bed_depth)};
+    } catch (const std::exception& error) {
+      spdlog::warn("printer {}: {}", name, error.what());
+    }
+  }
+  return it->second;
+}
+
 nlohmann::json Daemon::printer_status_of(const std::string& name) {
   auto& session = *sessions_.at(name);
   nlohmann::json out = session.status();
   out["bed_clear"] = bed_clear_[name];
+  out["bed_size_mm"] = bed_size_of(name);
   JobEntry* entry = jobs_.active(name);
   std::string state = session.busy() ? "printing" : "idle";
   if (!out["link_error"].is_null() && !entry) state = "offline";

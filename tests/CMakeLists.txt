@@ -62,6 +62,10 @@ add_dependencies(zipfab_kinds_e2e_tests zipfab-test-kinds zipfabd-test-kinds zip
 zipfab_test_program(zipfab_integration_tests integration zipfab_printer nlohmann_json::nlohmann_json)
 add_dependencies(zipfab_integration_tests zipfab zipfab-sim)
 
+# The page's G-code reader and layer drawing (web/gcode-layers.js) under Node, on exact inputs.
+add_test(NAME WebPage.GcodeLayersParseAndDraw
+         COMMAND node ${CMAKE_SOURCE_DIR}/web/gcode-layers.test.js)
+
 # libFuzzer targets (clang, -DZIPFAB_FUZZ=ON): tests/fuzz/.
 if(ZIPFAB_FUZZ)
   add_subdirectory(fuzz)
