@@ -6,8 +6,12 @@
 // the simulator executed it (SimPrinter::started_at() + TraceEntry::t_s, steady clock).
 // Run by hand; never part of ctest.
 //
+// (3) The same over the web page's WebSocket: round trips, and the button press (job.resume on
+// /ws) to the return move; and zipfabd's event-loop CPU with N WebSocket clients subscribed
+// while a plate prints; goal: under 5 % of one core.
+//
 //   build/bench/daemon [--runs N] [--bauds 0,115200] [--log-level info] [--keep DIR]
-//                      [--zipfab PATH] [--zipfabd PATH]
+//                      [--zipfab PATH] [--zipfabd PATH] [--crowds 0,10,100,500,1000] [--window S]
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <signal.h>
@@ -30,76 +34,25 @@
 #include <vector>
 
 #include "bench/bench_process.hpp"
+#include "bench/daemon_report.hpp"
+#include "bench/daemon_web.hpp"
 #include "daemon/control_client.hpp"
 #include "printer/sim/sim_printer.hpp"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+using zipfab::bench::DaemonProcess;
+using zipfab::bench::last_lines;
+using zipfab::bench::ms_between;
+using zipfab::bench::print_header;
+using zipfab::bench::print_row;
+using zipfab::bench::read_text;
+using zipfab::bench::Summary;
 using zipfab::daemon::ControlClient;
 
 namespace {
 
 const fs::path binary_dir = ZIPFAB_BINARY_DIR;
-
-double ms_between(Clock::time_point from, Clock::time_point to) {
-  return std::chrono::duration<double, std::milli>(to - from).count();
-}
-
-// Median, p99 (nearest rank), min and max of a sample in milliseconds.
-struct Summary {
-  std::size_t count = 0;
-  double median_ms = 0, p99_ms = 0, min_ms = 0, max_ms = 0;
-
-  static Summary of(std::vector<double> sample_ms) {
-    Summary summary;
-    summary.count = sample_ms.size();
-    if (sample_ms.empty()) return summary;
-    std::sort(sample_ms.begin(), sample_ms.end());
-    const std::size_t n = sample_ms.size();
-    summary.median_ms =
-        n % 2 == 1 ? sample_ms[n / 2] : (sample_ms[n / 2 - 1] + sample_ms[n / 2]) / 2;
-    const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(n)));
-    summary.p99_ms = sample_ms[std::max<std::size_t>(rank, 1) - 1];
-    summary.min_ms = sample_ms.front();
-    summary.max_ms = sample_ms.back();
-    return summary;
-  }
-};
-
-void print_header() {
-  std::cout << fmt::format("{:<52} {:>5} {:>10} {:>10} {:>10} {:>10}\n", "measure", "runs",
-                           "median ms", "p99 ms", "min ms", "max ms");
-}
-
-void print_row(const std::string& name, const std::vector<double>& sample_ms,
-               const std::string& note = {}) {
-  if (sample_ms.empty()) {
-    std::cout << fmt::format("{:<52} {:>5} {:>10}  {}\n", name, 0, "-", note);
-    return;
-  }
-  const auto s = Summary::of(sample_ms);
-  std::cout << fmt::format("{:<52} {:>5} {:>10.3f} {:>10.3f} {:>10.3f} {:>10.3f}{}\n", name,
-                           s.count, s.median_ms, s.p99_ms, s.min_ms, s.max_ms,
-                           note.empty() ? "" : "  " + note);
-  std::cout.flush();
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::string last_lines(const fs::path& path, std::size_t count) {
-  std::vector<std::string> lines;
-  std::ifstream in(path);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  std::string out;
-  for (std::size_t i = lines.size() > count ? lines.size() - count : 0; i < lines.size(); ++i)
-    out += "  " + lines[i] + "\n";
-  return out;
-}
 
 // A G-code job with `pauses` mesh pauses: one per layer, after every layer but the last. Each
 // layer is a square of four extrusions; the pause marker is the line the slicer writes.
@@ -122,60 +75,6 @@ void write_gcode(const fs::path& path, int pauses) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write");
 }
 
-// zipfabd as a child process, killed (SIGTERM, then SIGKILL) when this goes away.
-class DaemonProcess {
- public:
-  DaemonProcess(const fs::path& binary, const fs::path& config, const std::string& log_level,
-                const fs::path& log)
-      : log_(log) {
-    std::cout.flush();
-    std::fflush(nullptr);
-    std::vector<std::string> argv = {binary.string(), "--config", config.string(), "--log-level",
-                                     log_level};
-    std::vector<char*> raw;
-    for (auto& arg : argv) raw.push_back(arg.data());
-    raw.push_back(nullptr);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw std::runtime_error(log.string() + ": cannot write");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(fd, STDOUT_FILENO);
-      ::dup2(fd, STDERR_FILENO);
-      ::execv(raw[0], raw.data());
-      ::_exit(127);
-    }
-    ::close(fd);
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-  }
-  ~DaemonProcess() { stop(); }
-  DaemonProcess(const DaemonProcess&) = delete;
-  DaemonProcess& operator=(const DaemonProcess&) = delete;
-
-  bool exited() {
-    int status = 0;
-    if (pid_ > 0 && ::waitpid(pid_, &status, WNOHANG) == pid_) pid_ = -1;
-    return pid_ <= 0;
-  }
-
-  void stop() {
-    if (pid_ <= 0) return;
-    ::kill(pid_, SIGTERM);
-    for (int i = 0; i < 500; ++i) {
-      if (exited()) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    ::kill(pid_, SIGKILL);
-    ::waitpid(pid_, nullptr, 0);
-    pid_ = -1;
-  }
-
-  const fs::path& log() const { return log_; }
-
- private:
-  fs::path log_;
-  pid_t pid_ = -1;
-};
-
 struct Options {
   int runs = 100;
   std::vector<long> bauds = {0, 115200};
@@ -183,7 +82,12 @@ struct Options {
   fs::path keep;
   fs::path zipfab = binary_dir / "tools" / "zipfab";
   fs::path zipfabd = binary_dir / "daemon" / "zipfabd";
+  std::vector<int> crowds = {0, 10, 100, 500, 1000};  // WebSocket clients while printing
+  double window_s = 10;                               // each crowd's measuring window
 };
+
+// How a pause is confirmed: the CLI, a job.resume on the socket, or the page's button (/ws).
+enum class Way { cli, socket, web };
 
 // The figures of one daemon + simulator set-up.
 struct Setup {
@@ -191,8 +95,11 @@ struct Setup {
   std::vector<double> info_ms, status_ms, connect_ms, fsync_ms, cli_help_ms, true_ms;
   std::vector<double> cli_delay_ms, cli_wall_ms, cli_first_line_ms;
   std::vector<double> direct_delay_ms, direct_call_ms, direct_first_line_ms;
-  std::vector<double> return_after_first_ms;  // first resume line -> return move (both ways)
-  int wrong_return_moves = 0;                 // the first XY move was not to the paused XY
+  std::vector<double> ws_info_ms, ws_status_ms;
+  std::vector<double> ws_delay_ms, ws_call_ms, ws_first_line_ms;
+  std::vector<double> return_after_first_ms;  // first resume line -> return move (every way)
+  std::vector<zipfab::bench::CrowdLoad> crowds;
+  int wrong_return_moves = 0;  // the first XY move was not to the paused XY
   int cli_failures = 0;
   std::string cli_failure;
   double load_at_start[3] = {0, 0, 0};
@@ -364,7 +271,7 @@ bool resume_directly(ControlClient& calls, long long job, Clock::time_point& t0,
 
 // The return move in the simulator's trace, timed from the resume's start.
 void record_resume(Setup& setup, zipfab::printer::sim::SimPrinter& sim, std::size_t executed_before,
-                   int pause, double pause_x, double pause_y, bool by_cli, Clock::time_point t0,
+                   int pause, double pause_x, double pause_y, Way way, Clock::time_point t0,
                    Clock::time_point returned) {
   std::optional<ResumeTrace> trace;
   for (auto deadline = Clock::now() + std::chrono::seconds(30); Clock::now() < deadline;) {
@@ -378,10 +285,14 @@ void record_resume(Setup& setup, zipfab::printer::sim::SimPrinter& sim, std::siz
   const double delay = ms_between(t0, *trace->return_move);
   const double first = ms_between(t0, *trace->first_line);
   setup.return_after_first_ms.push_back(ms_between(*trace->first_line, *trace->return_move));
-  if (by_cli) {
+  if (way == Way::cli) {
     setup.cli_delay_ms.push_back(delay);
     setup.cli_first_line_ms.push_back(first);
     setup.cli_wall_ms.push_back(ms_between(t0, returned));
+  } else if (way == Way::web) {
+    setup.ws_delay_ms.push_back(delay);
+    setup.ws_first_line_ms.push_back(first);
+    setup.ws_call_ms.push_back(ms_between(t0, returned));
   } else {
     setup.direct_delay_ms.push_back(delay);
     setup.direct_first_line_ms.push_back(first);
@@ -389,7 +300,80 @@ void record_resume(Setup& setup, zipfab::printer::sim::SimPrinter& sim, std::siz
   }
 }
 
-Setup run_setup(const Options& options, long baud, const fs::path& dir, bool round_trips) {
+// The page's calls on its open WebSocket, while the job waits for the mesh.
+void measure_web_round_trips(Setup& setup, zipfab::bench::WebSocketCaller& page,
+                             const Options& options) {
+  for (int i = 0; i < options.runs; ++i) {
+    auto start = Clock::now();
+    page.call("daemon.info", nlohmann::json::object());
+    auto middle = Clock::now();
+    page.call("printer.status", nlohmann::json::object());
+    setup.ws_info_ms.push_back(ms_between(start, middle));
+    setup.ws_status_ms.push_back(ms_between(middle, Clock::now()));
+  }
+}
+
+// A plate that streams for a minute or more at 115200 baud: 300 layers of 100 short moves.
+void write_load_gcode(const fs::path& path) {
+  std::ofstream out(path);
+  out << "; bench/daemon: the crowd's print\nG90\nM83\nG28\nG92 E0\n";
+  for (int layer = 0; layer < 300; ++layer) {
+    out << fmt::format(";LAYER:{}\nG1 Z{:.1f} F720\n", layer, 0.2 * (layer + 1));
+    for (int move = 0; move < 100; ++move)
+      out << fmt::format("G1 X{} Y{} E0.05 F3000\n", 100 + (move % 10), 100 + move / 10);
+  }
+  out << "M84\n";
+}
+
+// Submits the crowd's print when the printer has no job, confirms the bed clear (the plate
+// before it is still on it), and waits until it prints.
+void ensure_printing(ControlClient& calls, const fs::path& gcode) {
+  auto status = calls.call("printer.status");
+  if (status.value("state", "") == "printing") return;
+  if (status["job"].is_null()) calls.call("job.submit", {{"path", gcode.string()}});
+  for (auto deadline = Clock::now() + std::chrono::seconds(60); Clock::now() < deadline;) {
+    status = calls.call("printer.status");
+    const std::string state = status.value("state", "");
+    if (state == "printing") return;
+    if (state == "awaiting-bed-clear") calls.call("job.resume", {{"confirm", "bed-cleared"}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("the crowd's print did not start within 60 s: " + status.dump());
+}
+
+// For each crowd size: the event loop's share of one core over a window while a plate prints.
+std::vector<zipfab::bench::CrowdLoad> measure_crowds(const Options& options, ControlClient& calls,
+                                                     const std::string& web, const std::string& key,
+                                                     pid_t pid, const fs::path& dir) {
+  const fs::path gcode = dir / "crowd.gcode";
+  write_load_gcode(gcode);
+  std::vector<zipfab::bench::CrowdLoad> out;
+  for (int count : options.crowds) {
+    zipfab::bench::CrowdLoad load;
+    load.clients = count;
+    for (int attempt = 0; attempt < 3 && !load.printing; ++attempt) {
+      ensure_printing(calls, gcode);
+      zipfab::bench::WebSocketCrowd crowd(web, key, count);
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // subscribed, first statuses read
+      const auto messages = crowd.messages();
+      const double cpu = zipfab::bench::thread_cpu_s(pid, pid);
+      const auto start = Clock::now();
+      std::this_thread::sleep_for(std::chrono::duration<double>(options.window_s));
+      const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+      load.loop_cpu_percent = 100 * (zipfab::bench::thread_cpu_s(pid, pid) - cpu) / wall_s;
+      load.messages_per_client_s =
+          count == 0 ? 0 : static_cast<double>(crowd.messages() - messages) / count / wall_s;
+      load.dropped = crowd.closed();
+      load.printing = calls.call("printer.status").value("state", "") == "printing";
+    }
+    out.push_back(load);
+  }
+  calls.call("job.cancel");
+  return out;
+}
+
+Setup run_setup(const Options& options, long baud, const fs::path& dir, bool round_trips,
+                bool crowds) {
   Setup setup;
   setup.baud = baud;
   getloadavg(setup.load_at_start, 3);
@@ -398,7 +382,7 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
   const fs::path socket = dir / "zipfabd.sock";
   const fs::path config = dir / "zipfabd.yaml";
   const fs::path gcode = dir / "pauses.gcode";
-  const int pauses = 2 * options.runs;  // the CLI and the direct call take turns
+  const int pauses = 3 * options.runs;  // the CLI, the socket and the page take turns
   write_gcode(gcode, pauses);
 
   zipfab::printer::sim::SimOptions sim_options;
@@ -417,12 +401,16 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
                         << "    port: " << sim.slave_path() << "\n"
                         << "    profile: prusa-mk4\n"
                         << "    material: pla\n"
-                        << "    window: ping-pong\n";
+                        << "    window: ping-pong\n"
+                        << "http:\n  listen: 127.0.0.1:0\n";
+  const std::string key = zipfab::bench::make_web_key(options.zipfab, config, dir);
   DaemonProcess daemon(options.zipfabd, config, options.log_level, dir / "zipfabd.log");
 
   std::unique_ptr<ControlClient> calls = connect_when_idle(daemon, socket);
   ControlClient events(socket);
   events.subscribe();
+  const std::string web = calls->call("daemon.info")["http"].at(0).get<std::string>();
+  zipfab::bench::WebSocketCaller page(web, key);
   auto submitted = calls->call("job.submit", {{"path", gcode.string()}});
   const long long job = submitted.at("job").at("id").get<long long>();
 
@@ -433,13 +421,24 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
     const double pause_x = paused["position"].value("x", 0.0);
     const double pause_y = paused["position"].value("y", 0.0);
 
-    if (pause == 0 && round_trips) measure_round_trips(setup, *calls, options, dir, socket, state);
-    const bool by_cli = have_cli && pause % 2 == 0;
+    if (pause == 0 && round_trips) {
+      measure_round_trips(setup, *calls, options, dir, socket, state);
+      measure_web_round_trips(setup, page, options);
+    }
+    const Way way = pause % 3 == 0 ? (have_cli ? Way::cli : Way::socket)
+                                   : (pause % 3 == 1 ? Way::socket : Way::web);
     const std::size_t executed_before = sim.executed().size();
     Clock::time_point t0, returned;
-    const bool resumed = by_cli
-                             ? resume_by_cli(setup, options, dir, socket, cli_index++, t0, returned)
-                             : resume_directly(*calls, job, t0, returned);
+    bool resumed = true;
+    if (way == Way::cli) {
+      resumed = resume_by_cli(setup, options, dir, socket, cli_index++, t0, returned);
+    } else if (way == Way::web) {
+      t0 = Clock::now();
+      page.call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
+      returned = Clock::now();
+    } else {
+      resume_directly(*calls, job, t0, returned);
+    }
     if (!resumed) {  // the CLI failed: resume directly (if it did not), and do not count this
       try {
         calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
@@ -450,9 +449,10 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
 
     // The next pause (or the end) comes long after the return move: then read the trace.
     wait_event(events, job, {"resumed"}, daemon);
-    record_resume(setup, sim, executed_before, pause, pause_x, pause_y, by_cli, t0, returned);
+    record_resume(setup, sim, executed_before, pause, pause_x, pause_y, way, t0, returned);
   }
   wait_event(events, job, {"done"}, daemon);
+  if (crowds) setup.crowds = measure_crowds(options, *calls, web, key, daemon.pid(), dir);
   daemon.stop();
   sim.stop();
   if (!have_cli) setup.cli_failure = "missing: " + options.zipfab.string();
@@ -464,8 +464,9 @@ Options parse(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string key = argv[i];
     if (key == "--help" || key == "-h") {
-      std::cout << "usage: bench/daemon [--runs N] [--bauds 0,115200] [--log-level LEVEL] "
-                   "[--keep DIR] [--zipfab PATH] [--zipfabd PATH]\n";
+      std::cout
+          << "usage: bench/daemon [--runs N] [--bauds 0,115200] [--log-level LEVEL] "
+             "[--keep DIR] [--zipfab PATH] [--zipfabd PATH] [--crowds 0,10,100] [--window S]\n";
       std::exit(0);
     }
     if (i + 1 >= argc) {
@@ -488,6 +489,13 @@ Options parse(int argc, char** argv) {
       options.zipfab = value;
     } else if (key == "--zipfabd") {
       options.zipfabd = value;
+    } else if (key == "--crowds") {
+      options.crowds.clear();
+      std::stringstream list(value);
+      for (std::string item; std::getline(list, item, ',');)
+        options.crowds.push_back(std::atoi(item.c_str()));
+    } else if (key == "--window") {
+      options.window_s = std::atof(value.c_str());
     } else {
       std::cerr << "bench/daemon: unknown option " << key << " (see --help)\n";
       std::exit(2);
@@ -502,9 +510,26 @@ Options parse(int argc, char** argv) {
 
 }  // namespace
 
+void print_crowds(const std::vector<zipfab::bench::CrowdLoad>& crowds, double window_s, long baud) {
+  std::cout << fmt::format(
+      "\nWebSocket clients subscribed while a plate prints (sim baud {}, {:.0f} s windows); goal: "
+      "the event loop under 5 % of one core:\n{:>8} {:>14} {:>18} {:>8} {:>9}\n",
+      baud, window_s, "clients", "loop % core", "msgs/client/s", "dropped", "printing");
+  int held = 0;
+  for (const auto& load : crowds) {
+    std::cout << fmt::format("{:>8} {:>14.2f} {:>18.2f} {:>8} {:>9}\n", load.clients,
+                             load.loop_cpu_percent, load.messages_per_client_s, load.dropped,
+                             load.printing ? "yes" : "NO");
+    if (load.loop_cpu_percent < 5 && load.dropped == 0 && load.printing)
+      held = std::max(held, load.clients);
+  }
+  std::cout << fmt::format("clients held under 5 % of a core: {}\n", held);
+}
+
 int main(int argc, char** argv) {
   const Options options = parse(argc, argv);
   ::signal(SIGPIPE, SIG_IGN);
+  zipfab::bench::raise_file_limit();  // a thousand WebSockets
   fs::path dir = options.keep;
   if (dir.empty()) {
     std::string pattern = (fs::temp_directory_path() / "zipfab-bench-daemon-XXXXXX").string();
@@ -530,8 +555,8 @@ int main(int argc, char** argv) {
   bool first = true;
   for (long baud : options.bauds) {
     try {
-      const auto setup =
-          run_setup(options, baud, dir / fmt::format("baud-{}", baud), /*round_trips=*/first);
+      const auto setup = run_setup(options, baud, dir / fmt::format("baud-{}", baud),
+                                   /*round_trips=*/first, /*crowds=*/baud == options.bauds.back());
       if (first) {
         std::cout << "Control socket round trips (job paused for the mesh, daemon otherwise "
                      "idle):\n";
@@ -539,6 +564,8 @@ int main(int argc, char** argv) {
         print_row("daemon.info, open connection", setup.info_ms);
         print_row("printer.status, open connection", setup.status_ms);
         print_row("connect + daemon.info + close", setup.connect_ms);
+        print_row("WebSocket daemon.info, open connection", setup.ws_info_ms);
+        print_row("WebSocket printer.status, open connection", setup.ws_status_ms);
         print_row("append 200 B + fsync in the state dir", setup.fsync_ms);
         print_row("zipfab --help: process wall time (start-up)", setup.cli_help_ms);
         print_row("/bin/true: process wall time (fork + exec)", setup.true_ms);
@@ -556,6 +583,9 @@ int main(int argc, char** argv) {
       print_row("job.resume call: to the return move", setup.direct_delay_ms);
       print_row("job.resume call: to the first resume line", setup.direct_first_line_ms);
       print_row("job.resume call: round trip", setup.direct_call_ms);
+      print_row("page's button (/ws job.resume): to the return move", setup.ws_delay_ms);
+      print_row("page's button: to the first resume line", setup.ws_first_line_ms);
+      print_row("page's button: WebSocket round trip", setup.ws_call_ms);
       print_row("first resume line (M109) to the return move", setup.return_after_first_ms);
       if (setup.cli_failures > 0)
         std::cout << fmt::format("zipfab resume failed {} times; last: {}\n", setup.cli_failures,
@@ -567,6 +597,11 @@ int main(int argc, char** argv) {
       if (cli.count > 0)
         std::cout << fmt::format("goal (median < 50 ms via zipfab resume): {} ({:.1f} ms)\n",
                                  cli.median_ms < 50 ? "met" : "NOT MET", cli.median_ms);
+      const auto press = Summary::of(setup.ws_delay_ms);
+      if (press.count > 0)
+        std::cout << fmt::format("goal (median < 50 ms from the page's button): {} ({:.1f} ms)\n",
+                                 press.median_ms < 50 ? "met" : "NOT MET", press.median_ms);
+      if (!setup.crowds.empty()) print_crowds(setup.crowds, options.window_s, baud);
       std::cout << "\n";
     } catch (const std::exception& error) {
       std::cout << fmt::format("baud {}: FAILED: {}\n\n", baud, error.what());

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <grp.h>
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <boost/asio/post.hpp>
@@ -199,6 +200,11 @@ void Daemon::recover_job(JobEntry& entry) {
 
 int Daemon::run() {
   started_ = Clock::now();
+  // Every web client is a socket: take the hard limit (systemd's is high), not the soft 1024.
+  if (rlimit files{}; ::getrlimit(RLIMIT_NOFILE, &files) == 0 && files.rlim_cur < files.rlim_max) {
+    files.rlim_cur = files.rlim_max;
+    ::setrlimit(RLIMIT_NOFILE, &files);
+  }
   validate(config_);
   std::optional<gid_t> group;
   if (!config_.group.empty()) {
