@@ -228,6 +228,27 @@ def journal(work):
         "damaged-middle")
 
 
+def multipart_form():
+    """Upload bodies: PrusaSlicer's form (curl's MIME), a browser's, and broken ones."""
+    b = "------------------------a1b2c3d4e5f6"
+    typ = f"multipart/form-data; boundary={b}\n"
+    gcode = "G28\r\nG1 Z0.3\r\nG1 X10 Y10 E1\r\nM601\r\n"
+    curl = (f"--{b}\r\nContent-Disposition: form-data; name=\"print\"\r\n\r\ntrue\r\n"
+            f"--{b}\r\nContent-Disposition: form-data; name=\"path\"\r\n\r\n\r\n"
+            f"--{b}\r\nContent-Disposition: form-data; name=\"file\"; filename=\"box.gcode\"\r\n"
+            f"Content-Type: application/octet-stream\r\n\r\n{gcode}\r\n--{b}--\r\n")
+    put("fuzz_multipart_form", typ + curl, "prusaslicer-upload")
+    w = "----WebKitFormBoundaryx7ZbQ1"
+    browser = (f"--{w}\r\nContent-Disposition: form-data; name=\"file\"; "
+               f"filename*=UTF-8''t%C3%A9st.yaml\r\nContent-Type: application/x-yaml\r\n\r\n"
+               f"zipfab: 1\r\n--{w}\r\nContent-Disposition: form-data; name=\"printer\"\r\n\r\n"
+               f"sim1\r\n--{w}--\r\n")
+    put("fuzz_multipart_form", f"multipart/form-data; boundary=\"{w}\"\n" + browser, "browser-upload")
+    put("fuzz_multipart_form", typ + curl[: len(curl) // 2], "cut-off")
+    put("fuzz_multipart_form", "multipart/form-data; boundary=b\npreamble\n--b\nContent-Disposition: "
+        "form-data; name=x\n\nA\n--b--", "bare-line-feeds")
+
+
 def main():
     with tempfile.TemporaryDirectory() as tmp:
         work = pathlib.Path(tmp)
@@ -241,6 +262,7 @@ def main():
         stl()
         yaml_files()
         journal(work)
+        multipart_form()
     for d in sorted(CORPUS.iterdir()):
         print(f"{d.name}: {len(list(d.iterdir()))} seeds")
 
