@@ -18,6 +18,8 @@ log_level: info
 #   listen: [127.0.0.1:8090]   # ADDRESS:PORT, one or a list ("0.0.0.0:8090": every interface)
 #   trust_loopback: false      # true: requests from this machine need no key
 #   api_keys: /var/lib/zipfab/api-keys   # the default: <state_dir>/api-keys
+#   upload_max_mb: 200         # uploads (slicers, the page) beyond it get 413
+#   max_sessions: 16           # logged-in browsers at once; one more login gets 503
 
 printers:
   # A real printer on USB. Prefer a stable path: /dev/serial/by-id/usb-..., or usb:<serial
