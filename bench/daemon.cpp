@@ -260,13 +260,32 @@ bool resume_by_cli(Setup& setup, const Options& options, const fs::path& dir,
   return true;
 }
 
-// job.resume over the socket, timed from the call (t0) to its answer (returned).
-bool resume_directly(ControlClient& calls, long long job, Clock::time_point& t0,
-                     Clock::time_point& returned) {
+// job.resume over the socket or the page's WebSocket, timed from the call (t0) to its answer
+// (returned).
+bool resume_by_call(Way way, ControlClient& calls, zipfab::bench::WebSocketCaller& page,
+                    long long job, Clock::time_point& t0, Clock::time_point& returned) {
+  const nlohmann::json params = {{"job", job}, {"confirm", "mesh-placed"}};
   t0 = Clock::now();
-  calls.call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
+  if (way == Way::web)
+    page.call("job.resume", params);
+  else
+    calls.call("job.resume", params);
   returned = Clock::now();
   return true;
+}
+
+void write_config(const fs::path& config, const fs::path& state, const fs::path& socket,
+                  const std::string& port) {
+  std::ofstream(config) << "state_dir: " << state.string() << "\n"
+                        << "socket: " << socket.string() << "\n"
+                        << "group: \"\"\n"
+                        << "printers:\n"
+                        << "  - name: bench\n"
+                        << "    port: " << port << "\n"
+                        << "    profile: prusa-mk4\n"
+                        << "    material: pla\n"
+                        << "    window: ping-pong\n"
+                        << "http:\n  listen: 127.0.0.1:0\n";
 }
 
 // The return move in the simulator's trace, timed from the resume's start.
@@ -300,78 +319,6 @@ void record_resume(Setup& setup, zipfab::printer::sim::SimPrinter& sim, std::siz
   }
 }
 
-// The page's calls on its open WebSocket, while the job waits for the mesh.
-void measure_web_round_trips(Setup& setup, zipfab::bench::WebSocketCaller& page,
-                             const Options& options) {
-  for (int i = 0; i < options.runs; ++i) {
-    auto start = Clock::now();
-    page.call("daemon.info", nlohmann::json::object());
-    auto middle = Clock::now();
-    page.call("printer.status", nlohmann::json::object());
-    setup.ws_info_ms.push_back(ms_between(start, middle));
-    setup.ws_status_ms.push_back(ms_between(middle, Clock::now()));
-  }
-}
-
-// A plate that streams for a minute or more at 115200 baud: 300 layers of 100 short moves.
-void write_load_gcode(const fs::path& path) {
-  std::ofstream out(path);
-  out << "; bench/daemon: the crowd's print\nG90\nM83\nG28\nG92 E0\n";
-  for (int layer = 0; layer < 300; ++layer) {
-    out << fmt::format(";LAYER:{}\nG1 Z{:.1f} F720\n", layer, 0.2 * (layer + 1));
-    for (int move = 0; move < 100; ++move)
-      out << fmt::format("G1 X{} Y{} E0.05 F3000\n", 100 + (move % 10), 100 + move / 10);
-  }
-  out << "M84\n";
-}
-
-// Submits the crowd's print when the printer has no job, confirms the bed clear (the plate
-// before it is still on it), and waits until it prints.
-void ensure_printing(ControlClient& calls, const fs::path& gcode) {
-  auto status = calls.call("printer.status");
-  if (status.value("state", "") == "printing") return;
-  if (status["job"].is_null()) calls.call("job.submit", {{"path", gcode.string()}});
-  for (auto deadline = Clock::now() + std::chrono::seconds(60); Clock::now() < deadline;) {
-    status = calls.call("printer.status");
-    const std::string state = status.value("state", "");
-    if (state == "printing") return;
-    if (state == "awaiting-bed-clear") calls.call("job.resume", {{"confirm", "bed-cleared"}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  throw std::runtime_error("the crowd's print did not start within 60 s: " + status.dump());
-}
-
-// For each crowd size: the event loop's share of one core over a window while a plate prints.
-std::vector<zipfab::bench::CrowdLoad> measure_crowds(const Options& options, ControlClient& calls,
-                                                     const std::string& web, const std::string& key,
-                                                     pid_t pid, const fs::path& dir) {
-  const fs::path gcode = dir / "crowd.gcode";
-  write_load_gcode(gcode);
-  std::vector<zipfab::bench::CrowdLoad> out;
-  for (int count : options.crowds) {
-    zipfab::bench::CrowdLoad load;
-    load.clients = count;
-    for (int attempt = 0; attempt < 3 && !load.printing; ++attempt) {
-      ensure_printing(calls, gcode);
-      zipfab::bench::WebSocketCrowd crowd(web, key, count);
-      std::this_thread::sleep_for(std::chrono::seconds(1));  // subscribed, first statuses read
-      const auto messages = crowd.messages();
-      const double cpu = zipfab::bench::thread_cpu_s(pid, pid);
-      const auto start = Clock::now();
-      std::this_thread::sleep_for(std::chrono::duration<double>(options.window_s));
-      const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-      load.loop_cpu_percent = 100 * (zipfab::bench::thread_cpu_s(pid, pid) - cpu) / wall_s;
-      load.messages_per_client_s =
-          count == 0 ? 0 : static_cast<double>(crowd.messages() - messages) / count / wall_s;
-      load.dropped = crowd.closed();
-      load.printing = calls.call("printer.status").value("state", "") == "printing";
-    }
-    out.push_back(load);
-  }
-  calls.call("job.cancel");
-  return out;
-}
-
 Setup run_setup(const Options& options, long baud, const fs::path& dir, bool round_trips,
                 bool crowds) {
   Setup setup;
@@ -393,16 +340,7 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
   zipfab::printer::sim::SimPrinter sim(sim_options);
   sim.start();
 
-  std::ofstream(config) << "state_dir: " << state.string() << "\n"
-                        << "socket: " << socket.string() << "\n"
-                        << "group: \"\"\n"
-                        << "printers:\n"
-                        << "  - name: bench\n"
-                        << "    port: " << sim.slave_path() << "\n"
-                        << "    profile: prusa-mk4\n"
-                        << "    material: pla\n"
-                        << "    window: ping-pong\n"
-                        << "http:\n  listen: 127.0.0.1:0\n";
+  write_config(config, state, socket, sim.slave_path());
   const std::string key = zipfab::bench::make_web_key(options.zipfab, config, dir);
   DaemonProcess daemon(options.zipfabd, config, options.log_level, dir / "zipfabd.log");
 
@@ -423,22 +361,16 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
 
     if (pause == 0 && round_trips) {
       measure_round_trips(setup, *calls, options, dir, socket, state);
-      measure_web_round_trips(setup, page, options);
+      zipfab::bench::measure_web_round_trips(page, options.runs, setup.ws_info_ms,
+                                             setup.ws_status_ms);
     }
     const Way way = pause % 3 == 0 ? (have_cli ? Way::cli : Way::socket)
                                    : (pause % 3 == 1 ? Way::socket : Way::web);
     const std::size_t executed_before = sim.executed().size();
     Clock::time_point t0, returned;
-    bool resumed = true;
-    if (way == Way::cli) {
-      resumed = resume_by_cli(setup, options, dir, socket, cli_index++, t0, returned);
-    } else if (way == Way::web) {
-      t0 = Clock::now();
-      page.call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
-      returned = Clock::now();
-    } else {
-      resume_directly(*calls, job, t0, returned);
-    }
+    const bool resumed = way == Way::cli
+                             ? resume_by_cli(setup, options, dir, socket, cli_index++, t0, returned)
+                             : resume_by_call(way, *calls, page, job, t0, returned);
     if (!resumed) {  // the CLI failed: resume directly (if it did not), and do not count this
       try {
         calls->call("job.resume", {{"job", job}, {"confirm", "mesh-placed"}});
@@ -452,7 +384,9 @@ Setup run_setup(const Options& options, long baud, const fs::path& dir, bool rou
     record_resume(setup, sim, executed_before, pause, pause_x, pause_y, way, t0, returned);
   }
   wait_event(events, job, {"done"}, daemon);
-  if (crowds) setup.crowds = measure_crowds(options, *calls, web, key, daemon.pid(), dir);
+  if (crowds)
+    setup.crowds = zipfab::bench::measure_crowds(options.crowds, options.window_s, *calls, web, key,
+                                                 daemon.pid(), dir);
   daemon.stop();
   sim.stop();
   if (!have_cli) setup.cli_failure = "missing: " + options.zipfab.string();
@@ -510,20 +444,53 @@ Options parse(int argc, char** argv) {
 
 }  // namespace
 
-void print_crowds(const std::vector<zipfab::bench::CrowdLoad>& crowds, double window_s, long baud) {
+// The round trips, measured at the first set-up's first pause.
+void print_round_trips(const Setup& setup) {
+  std::cout << "Control socket round trips (job paused for the mesh, daemon otherwise "
+               "idle):\n";
+  print_header();
+  print_row("daemon.info, open connection", setup.info_ms);
+  print_row("printer.status, open connection", setup.status_ms);
+  print_row("connect + daemon.info + close", setup.connect_ms);
+  print_row("WebSocket daemon.info, open connection", setup.ws_info_ms);
+  print_row("WebSocket printer.status, open connection", setup.ws_status_ms);
+  print_row("append 200 B + fsync in the state dir", setup.fsync_ms);
+  print_row("zipfab --help: process wall time (start-up)", setup.cli_help_ms);
+  print_row("/bin/true: process wall time (fork + exec)", setup.true_ms);
+  std::cout << "\n";
+}
+
+// Each way's delay from the confirmation to the return move.
+void print_resumes(const Setup& setup, long baud) {
   std::cout << fmt::format(
-      "\nWebSocket clients subscribed while a plate prints (sim baud {}, {:.0f} s windows); goal: "
-      "the event loop under 5 % of one core:\n{:>8} {:>14} {:>18} {:>8} {:>9}\n",
-      baud, window_s, "clients", "loop % core", "msgs/client/s", "dropped", "printing");
-  int held = 0;
-  for (const auto& load : crowds) {
-    std::cout << fmt::format("{:>8} {:>14.2f} {:>18.2f} {:>8} {:>9}\n", load.clients,
-                             load.loop_cpu_percent, load.messages_per_client_s, load.dropped,
-                             load.printing ? "yes" : "NO");
-    if (load.loop_cpu_percent < 5 && load.dropped == 0 && load.printing)
-      held = std::max(held, load.clients);
-  }
-  std::cout << fmt::format("clients held under 5 % of a core: {}\n", held);
+      "Resume to the return move reaching the printer, sim baud {} (load at start {:.2f}); "
+      "goal < 50 ms:\n",
+      baud == 0 ? std::string("0 (no byte delay)") : std::to_string(baud), setup.load_at_start[0]);
+  print_header();
+  print_row("zipfab resume --yes: to the return move", setup.cli_delay_ms, setup.cli_failure);
+  print_row("zipfab resume --yes: to the first resume line", setup.cli_first_line_ms);
+  print_row("zipfab resume --yes: process wall time", setup.cli_wall_ms);
+  print_row("job.resume call: to the return move", setup.direct_delay_ms);
+  print_row("job.resume call: to the first resume line", setup.direct_first_line_ms);
+  print_row("job.resume call: round trip", setup.direct_call_ms);
+  print_row("page's button (/ws job.resume): to the return move", setup.ws_delay_ms);
+  print_row("page's button: to the first resume line", setup.ws_first_line_ms);
+  print_row("page's button: WebSocket round trip", setup.ws_call_ms);
+  print_row("first resume line (M109) to the return move", setup.return_after_first_ms);
+  if (setup.cli_failures > 0)
+    std::cout << fmt::format("zipfab resume failed {} times; last: {}\n", setup.cli_failures,
+                             setup.cli_failure);
+  if (setup.wrong_return_moves > 0)
+    std::cout << fmt::format("{} first moves did not go to the paused XY\n",
+                             setup.wrong_return_moves);
+  const auto cli = Summary::of(setup.cli_delay_ms);
+  if (cli.count > 0)
+    std::cout << fmt::format("goal (median < 50 ms via zipfab resume): {} ({:.1f} ms)\n",
+                             cli.median_ms < 50 ? "met" : "NOT MET", cli.median_ms);
+  const auto press = Summary::of(setup.ws_delay_ms);
+  if (press.count > 0)
+    std::cout << fmt::format("goal (median < 50 ms from the page's button): {} ({:.1f} ms)\n",
+                             press.median_ms < 50 ? "met" : "NOT MET", press.median_ms);
 }
 
 int main(int argc, char** argv) {
@@ -557,51 +524,9 @@ int main(int argc, char** argv) {
     try {
       const auto setup = run_setup(options, baud, dir / fmt::format("baud-{}", baud),
                                    /*round_trips=*/first, /*crowds=*/baud == options.bauds.back());
-      if (first) {
-        std::cout << "Control socket round trips (job paused for the mesh, daemon otherwise "
-                     "idle):\n";
-        print_header();
-        print_row("daemon.info, open connection", setup.info_ms);
-        print_row("printer.status, open connection", setup.status_ms);
-        print_row("connect + daemon.info + close", setup.connect_ms);
-        print_row("WebSocket daemon.info, open connection", setup.ws_info_ms);
-        print_row("WebSocket printer.status, open connection", setup.ws_status_ms);
-        print_row("append 200 B + fsync in the state dir", setup.fsync_ms);
-        print_row("zipfab --help: process wall time (start-up)", setup.cli_help_ms);
-        print_row("/bin/true: process wall time (fork + exec)", setup.true_ms);
-        std::cout << "\n";
-      }
-      std::cout << fmt::format(
-          "Resume to the return move reaching the printer, sim baud {} (load at start {:.2f}); "
-          "goal < 50 ms:\n",
-          baud == 0 ? std::string("0 (no byte delay)") : std::to_string(baud),
-          setup.load_at_start[0]);
-      print_header();
-      print_row("zipfab resume --yes: to the return move", setup.cli_delay_ms, setup.cli_failure);
-      print_row("zipfab resume --yes: to the first resume line", setup.cli_first_line_ms);
-      print_row("zipfab resume --yes: process wall time", setup.cli_wall_ms);
-      print_row("job.resume call: to the return move", setup.direct_delay_ms);
-      print_row("job.resume call: to the first resume line", setup.direct_first_line_ms);
-      print_row("job.resume call: round trip", setup.direct_call_ms);
-      print_row("page's button (/ws job.resume): to the return move", setup.ws_delay_ms);
-      print_row("page's button: to the first resume line", setup.ws_first_line_ms);
-      print_row("page's button: WebSocket round trip", setup.ws_call_ms);
-      print_row("first resume line (M109) to the return move", setup.return_after_first_ms);
-      if (setup.cli_failures > 0)
-        std::cout << fmt::format("zipfab resume failed {} times; last: {}\n", setup.cli_failures,
-                                 setup.cli_failure);
-      if (setup.wrong_return_moves > 0)
-        std::cout << fmt::format("{} first moves did not go to the paused XY\n",
-                                 setup.wrong_return_moves);
-      const auto cli = Summary::of(setup.cli_delay_ms);
-      if (cli.count > 0)
-        std::cout << fmt::format("goal (median < 50 ms via zipfab resume): {} ({:.1f} ms)\n",
-                                 cli.median_ms < 50 ? "met" : "NOT MET", cli.median_ms);
-      const auto press = Summary::of(setup.ws_delay_ms);
-      if (press.count > 0)
-        std::cout << fmt::format("goal (median < 50 ms from the page's button): {} ({:.1f} ms)\n",
-                                 press.median_ms < 50 ? "met" : "NOT MET", press.median_ms);
-      if (!setup.crowds.empty()) print_crowds(setup.crowds, options.window_s, baud);
+      if (first) print_round_trips(setup);
+      print_resumes(setup, baud);
+      if (!setup.crowds.empty()) zipfab::bench::print_crowds(setup.crowds, options.window_s, baud);
       std::cout << "\n";
     } catch (const std::exception& error) {
       std::cout << fmt::format("baud {}: FAILED: {}\n\n", baud, error.what());

@@ -18,6 +18,7 @@
 
 #include "bench/bench_process.hpp"
 #include "bench/daemon_report.hpp"
+#include "daemon/control_client.hpp"
 
 namespace zipfab::bench {
 
@@ -164,5 +165,94 @@ struct CrowdLoad {
   int dropped = 0;        // clients the daemon closed (too far behind) or that failed
   bool printing = false;  // the printer printed through the whole window
 };
+
+// The page's calls on its open WebSocket, while the job waits for the mesh.
+inline void measure_web_round_trips(WebSocketCaller& page, int runs, std::vector<double>& info_ms,
+                                    std::vector<double>& status_ms) {
+  for (int i = 0; i < runs; ++i) {
+    auto start = Clock::now();
+    page.call("daemon.info", nlohmann::json::object());
+    auto middle = Clock::now();
+    page.call("printer.status", nlohmann::json::object());
+    info_ms.push_back(ms_between(start, middle));
+    status_ms.push_back(ms_between(middle, Clock::now()));
+  }
+}
+
+// A plate that streams for a minute or more at 115200 baud: 300 layers of 100 short moves.
+inline void write_load_gcode(const fs::path& path) {
+  std::ofstream out(path);
+  out << "; bench/daemon: the crowd's print\nG90\nM83\nG28\nG92 E0\n";
+  for (int layer = 0; layer < 300; ++layer) {
+    out << fmt::format(";LAYER:{}\nG1 Z{:.1f} F720\n", layer, 0.2 * (layer + 1));
+    for (int move = 0; move < 100; ++move)
+      out << fmt::format("G1 X{} Y{} E0.05 F3000\n", 100 + (move % 10), 100 + move / 10);
+  }
+  out << "M84\n";
+}
+
+// Submits the crowd's print when the printer has no job, confirms the bed clear (the plate
+// before it is still on it), and waits until it prints.
+inline void ensure_printing(daemon::ControlClient& calls, const fs::path& gcode) {
+  auto status = calls.call("printer.status");
+  if (status.value("state", "") == "printing") return;
+  if (status["job"].is_null()) calls.call("job.submit", {{"path", gcode.string()}});
+  for (auto deadline = Clock::now() + std::chrono::seconds(60); Clock::now() < deadline;) {
+    status = calls.call("printer.status");
+    const std::string state = status.value("state", "");
+    if (state == "printing") return;
+    if (state == "awaiting-bed-clear") calls.call("job.resume", {{"confirm", "bed-cleared"}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  throw std::runtime_error("the crowd's print did not start within 60 s: " + status.dump());
+}
+
+// For each crowd size: the event loop's share of one core over a window while a plate prints.
+inline std::vector<CrowdLoad> measure_crowds(const std::vector<int>& counts, double window_s,
+                                             daemon::ControlClient& calls, const std::string& web,
+                                             const std::string& key, pid_t pid,
+                                             const fs::path& dir) {
+  const fs::path gcode = dir / "crowd.gcode";
+  write_load_gcode(gcode);
+  std::vector<CrowdLoad> out;
+  for (int count : counts) {
+    CrowdLoad load;
+    load.clients = count;
+    for (int attempt = 0; attempt < 3 && !load.printing; ++attempt) {
+      ensure_printing(calls, gcode);
+      WebSocketCrowd crowd(web, key, count);
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // subscribed, first statuses read
+      const auto messages = crowd.messages();
+      const double cpu = thread_cpu_s(pid, pid);
+      const auto start = Clock::now();
+      std::this_thread::sleep_for(std::chrono::duration<double>(window_s));
+      const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+      load.loop_cpu_percent = 100 * (thread_cpu_s(pid, pid) - cpu) / wall_s;
+      load.messages_per_client_s =
+          count == 0 ? 0 : static_cast<double>(crowd.messages() - messages) / count / wall_s;
+      load.dropped = crowd.closed();
+      load.printing = calls.call("printer.status").value("state", "") == "printing";
+    }
+    out.push_back(load);
+  }
+  calls.call("job.cancel");
+  return out;
+}
+
+inline void print_crowds(const std::vector<CrowdLoad>& crowds, double window_s, long baud) {
+  std::cout << fmt::format(
+      "\nWebSocket clients subscribed while a plate prints (sim baud {}, {:.0f} s windows); goal: "
+      "the event loop under 5 % of one core:\n{:>8} {:>14} {:>18} {:>8} {:>9}\n",
+      baud, window_s, "clients", "loop % core", "msgs/client/s", "dropped", "printing");
+  int held = 0;
+  for (const auto& load : crowds) {
+    std::cout << fmt::format("{:>8} {:>14.2f} {:>18.2f} {:>8} {:>9}\n", load.clients,
+                             load.loop_cpu_percent, load.messages_per_client_s, load.dropped,
+                             load.printing ? "yes" : "NO");
+    if (load.loop_cpu_percent < 5 && load.dropped == 0 && load.printing)
+      held = std::max(held, load.clients);
+  }
+  std::cout << fmt::format("clients held under 5 % of a core: {}\n", held);
+}
 
 }  // namespace zipfab::bench
