@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <array>
 #include <boost/beast/websocket.hpp>
 #include <stdexcept>
 
@@ -196,12 +197,29 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
     stream_.expires_after(server_->options.idle_timeout);
     http::async_write(stream_, *message,
                       [self = shared_from_this(), message](beast::error_code error, std::size_t) {
-                        if (error || !message->keep_alive()) return self->close();
+                        if (error) return self->close();
+                        if (!message->keep_alive()) return self->linger();
                         self->read_header();
                       });
   }
   void send(Reply reply) {
     std::visit([this](auto&& response) { send(std::move(response)); }, std::move(reply));
+  }
+
+  // After a last answer (a refusal before the body was read): stop sending, and read what the
+  // client still sends for a moment, so that it reads the answer instead of a reset.
+  void linger() {
+    boost::system::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    stream_.expires_after(std::chrono::seconds(2));
+    drain();
+  }
+  void drain() {
+    stream_.async_read_some(asio::buffer(scratch_),
+                            [self = shared_from_this()](beast::error_code error, std::size_t) {
+                              if (error || self->server_->stopped) return self->close();
+                              self->drain();
+                            });
   }
 
   void close() {
@@ -214,6 +232,7 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
   beast::tcp_stream stream_;
   std::shared_ptr<detail::HttpServerState> server_;
   beast::flat_buffer buffer_;
+  std::array<char, 16384> scratch_{};  // what linger() reads and drops
   std::optional<http::request_parser<http::empty_body>> header_;
   std::optional<http::request_parser<http::string_body>> request_;
   std::optional<http::request_parser<http::file_body>> upload_;

@@ -49,7 +49,9 @@ class HttpTestClient {
     for (const auto& [name, value] : headers) out.set(name, value);
     out.body() = body;
     out.prepare_payload();
-    http::write(socket_, out);
+    // A server that refuses a large body early answers and stops reading: read its answer.
+    boost::system::error_code write_error;
+    http::write(socket_, out, write_error);
     Response in;
     http::read(socket_, buffer_, in);
     return in;

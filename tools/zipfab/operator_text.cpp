@@ -144,6 +144,8 @@ std::string local_clock_text(const Json& utc_time) {
 std::string user_text(const Json& user) {
   if (!user.is_object()) return "someone";
   std::string name = text(user, "name");
+  // A web client is known by its API key's name (docs/web.md).
+  if (text(user, "via") == "web") return (name.empty() ? "someone" : name) + " (web key)";
   if (!member(user, "uid").is_number()) return name.empty() ? "someone" : name;
   if (name.empty()) return fmt::format("uid {}", integer(user, "uid"));
   return fmt::format("{} (uid {})", name, integer(user, "uid"));
