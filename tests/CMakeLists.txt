@@ -65,6 +65,14 @@ add_dependencies(zipfab_integration_tests zipfab zipfab-sim)
 # The page's G-code reader and layer drawing (web/gcode-layers.js) under Node, on exact inputs.
 add_test(NAME WebPage.GcodeLayersParseAndDraw
          COMMAND node ${CMAKE_SOURCE_DIR}/web/gcode-layers.test.js)
+# The page in a browser (tests/web/page.test.mjs: playwright-core driving Debian's chromium)
+# against zipfabd and zipfab-sim: login, upload, progress, the mesh pause confirmed with two taps
+# (one job.resume), the journal naming the key. Needs `npm ci --prefix tests/web` (tools/setup).
+add_test(NAME WebPage.BrowserUploadMeshPauseTwoTapConfirm
+         COMMAND node ${CMAKE_SOURCE_DIR}/tests/web/page.test.mjs)
+set_tests_properties(WebPage.BrowserUploadMeshPauseTwoTapConfirm PROPERTIES
+                     ENVIRONMENT "ZIPFAB_BINARY_DIR=${CMAKE_BINARY_DIR};ZIPFAB_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+                     TIMEOUT 300)
 
 # libFuzzer targets (clang, -DZIPFAB_FUZZ=ON): tests/fuzz/.
 if(ZIPFAB_FUZZ)
