@@ -37,6 +37,18 @@ std::string origin_authority(std::string_view origin) {
   return std::string(rest);
 }
 
+// True when a Host header names this machine's loopback: "localhost", 127.x.y.z or [::1], with
+// or without a port. A page of another name that resolves to 127.0.0.1 (DNS rebinding) is not
+// trusted as loopback.
+bool names_loopback(std::string_view host) {
+  if (host.starts_with("[")) return host.substr(0, host.find(']') + 1) == "[::1]";
+  host = host.substr(0, host.find(':'));
+  if (host == "localhost") return true;
+  boost::system::error_code error;
+  const auto address = asio::ip::make_address_v4(std::string(host), error);
+  return !error && address.is_loopback();
+}
+
 }  // namespace
 
 std::variant<WebClient, Response> detail::HttpServerState::authenticate(const Header& header,
@@ -78,7 +90,8 @@ std::variant<WebClient, Response> detail::HttpServerState::authenticate(const He
     return error_response(http::status::unauthorized, "the session has ended: log in again",
                           version, keep);
   }
-  if (options.trust_loopback && peer.address().is_loopback()) {
+  if (options.trust_loopback && peer.address().is_loopback() &&
+      names_loopback(sv(header[http::field::host]))) {
     client.name = "loopback";
     return client;
   }

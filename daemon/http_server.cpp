@@ -178,8 +178,15 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
                          self->answer_error(error);
                          return;
                        }
-                       auto reply = self->server_->upload(self->upload_->get(), self->client_,
-                                                          self->body_file_);
+                       Response reply;
+                       try {
+                         reply = self->server_->upload(self->upload_->get(), self->client_,
+                                                       self->body_file_);
+                       } catch (const std::exception& failure) {  // a full disk, say
+                         spdlog::error("http: upload: {}", failure.what());
+                         reply = error_response(http::status::internal_server_error,
+                                                "the upload could not be stored; see zipfabd's log");
+                       }
                        self->discard_upload();
                        self->send(std::move(reply));
                      });

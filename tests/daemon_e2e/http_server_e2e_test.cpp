@@ -119,6 +119,13 @@ TEST(HttpServer, TrustedLoopbackNeedsNoKey) {
   daemon.append_config("http: {listen: 127.0.0.1:0, trust_loopback: true}\n");
   daemon.start();
   EXPECT_EQ(Client(daemon).get("/api/version").result(), http::status::ok);
+  EXPECT_THAT(Client(daemon).raw("GET /api/version HTTP/1.1\r\nHost: 127.0.0.1:1\r\n"
+                                 "Connection: close\r\n\r\n"),
+              StartsWith("HTTP/1.1 200"));
+  // A page of another name that resolves to 127.0.0.1 (DNS rebinding) is not this machine.
+  EXPECT_THAT(Client(daemon).raw("GET /api/version HTTP/1.1\r\nHost: rebound.example:8090\r\n"
+                                 "Connection: close\r\n\r\n"),
+              StartsWith("HTTP/1.1 401"));
 }
 
 TEST(HttpServer, BeyondLoopbackOnlyOnceAKeyExists) {
