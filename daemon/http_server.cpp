@@ -169,27 +169,27 @@ class HttpConnection : public std::enable_shared_from_this<HttpConnection> {
 
   void read_upload_body() {
     stream_.expires_after(server_->options.idle_timeout);
-    http::async_read(stream_, buffer_, *upload_,
-                     [self = shared_from_this()](beast::error_code error, std::size_t) {
-                       self->upload_->get().body().close();
-                       if (self->server_->stopped) return self->discard_upload();
-                       if (error) {
-                         self->discard_upload();
-                         self->answer_error(error);
-                         return;
-                       }
-                       Response reply;
-                       try {
-                         reply = self->server_->upload(self->upload_->get(), self->client_,
-                                                       self->body_file_);
-                       } catch (const std::exception& failure) {  // a full disk, say
-                         spdlog::error("http: upload: {}", failure.what());
-                         reply = error_response(http::status::internal_server_error,
-                                                "the upload could not be stored; see zipfabd's log");
-                       }
-                       self->discard_upload();
-                       self->send(std::move(reply));
-                     });
+    http::async_read(
+        stream_, buffer_, *upload_,
+        [self = shared_from_this()](beast::error_code error, std::size_t) {
+          self->upload_->get().body().close();
+          if (self->server_->stopped) return self->discard_upload();
+          if (error) {
+            self->discard_upload();
+            self->answer_error(error);
+            return;
+          }
+          Response reply;
+          try {
+            reply = self->server_->upload(self->upload_->get(), self->client_, self->body_file_);
+          } catch (const std::exception& failure) {  // a full disk, say
+            spdlog::error("http: upload: {}", failure.what());
+            reply = error_response(http::status::internal_server_error,
+                                   "the upload could not be stored; see zipfabd's log");
+          }
+          self->discard_upload();
+          self->send(std::move(reply));
+        });
   }
 
   void discard_upload() {
