@@ -13,21 +13,6 @@ namespace {
 
 using namespace web;
 
-// The value of one cookie in a Cookie header ("" when absent).
-std::string cookie_value(std::string_view header, std::string_view name) {
-  while (!header.empty()) {
-    const auto end = header.find(';');
-    std::string_view item = header.substr(0, end);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    if (item.size() > name.size() && item.substr(0, name.size()) == name &&
-        item[name.size()] == '=')
-      return std::string(item.substr(name.size() + 1));
-    if (end == std::string_view::npos) break;
-    header.remove_prefix(end + 1);
-  }
-  return {};
-}
-
 // "host:port" of an Origin ("http://host:port"), or "" when it is not one.
 std::string origin_authority(std::string_view origin) {
   const auto scheme = origin.find("://");
@@ -76,7 +61,7 @@ std::variant<WebClient, Response> detail::HttpServerState::authenticate(const He
     client.name = *name;
     return client;
   }
-  if (auto token = cookie_value(sv(header[http::field::cookie]), WebSessions::cookie_name);
+  if (auto token = list_value(sv(header[http::field::cookie]), ';', WebSessions::cookie_name);
       !token.empty()) {
     const auto* session = sessions.find(token, WebSessions::Clock::now());
     // A session lives only as long as the key it logged in with.

@@ -46,20 +46,24 @@ std::string target_path(std::string_view target) {
   return std::string(target.substr(0, target.find('?')));
 }
 
-std::string query_parameter(std::string_view target, std::string_view name) {
-  const auto question = target.find('?');
-  if (question == std::string_view::npos) return {};
-  std::string_view query = target.substr(question + 1);
-  while (!query.empty()) {
-    const auto end = query.find('&');
-    const std::string_view item = query.substr(0, end);
+std::string list_value(std::string_view list, char separator, std::string_view name) {
+  while (!list.empty()) {
+    const auto end = list.find(separator);
+    std::string_view item = list.substr(0, end);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
     if (item.size() > name.size() && item.substr(0, name.size()) == name &&
         item[name.size()] == '=')
       return std::string(item.substr(name.size() + 1));
     if (end == std::string_view::npos) break;
-    query.remove_prefix(end + 1);
+    list.remove_prefix(end + 1);
   }
   return {};
+}
+
+std::string query_parameter(std::string_view target, std::string_view name) {
+  const auto question = target.find('?');
+  if (question == std::string_view::npos) return {};
+  return list_value(target.substr(question + 1), '&', name);
 }
 
 }  // namespace web

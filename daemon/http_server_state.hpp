@@ -54,6 +54,9 @@ inline std::string_view sv(beast::string_view text) {
 }
 // Whether the connection stays open after the answer (HTTP/1.1 unless "close", 1.0 if asked).
 bool keeps_alive(const Header& header);
+// The value of `name` in a list of name=value items ("a=1&b=2", a Cookie header's "a=1; b=2"),
+// or "" when absent.
+std::string list_value(std::string_view list, char separator, std::string_view name);
 // The path of a target without its query, and one query parameter ("" when absent).
 std::string target_path(std::string_view target);
 std::string query_parameter(std::string_view target, std::string_view name);
