@@ -21,6 +21,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "daemon/event_subscription.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/rpc_line.hpp"
 
@@ -71,8 +72,7 @@ struct ControlServer::Impl {
     std::size_t queued_bytes = 0;
     bool closed = false;
     bool close_after_write = false;
-    bool subscribed = false;
-    std::optional<long long> job_filter;
+    EventSubscription events;
   };
   using ConnectionPtr = std::shared_ptr<Connection>;
 
@@ -291,18 +291,7 @@ void ControlServer::Impl::handle_line(const ConnectionPtr& connection, const std
 }
 
 Json ControlServer::Impl::subscribe(const ConnectionPtr& connection, const Json& params) {
-  std::optional<long long> job;
-  if (auto given = params.find("job"); given != params.end() && !given->is_null()) {
-    if (!given->is_number_integer() ||
-        (given->is_number_unsigned() &&
-         given->get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX))) {
-      throw RpcError(rpc_code::invalid_params, "job must be an integer job id");
-    }
-    job = given->get<long long>();
-  }
-  connection->subscribed = true;
-  connection->job_filter = job;
-  return {{"subscribed", true}};
+  return connection->events.subscribe(params);
 }
 
 // Queues a line; false (and the client dropped) when it is too far behind.
@@ -372,17 +361,10 @@ void ControlServer::stop() {
 
 void ControlServer::notify(const std::string& method, const nlohmann::json& params) {
   const std::string line = rpc_notification_line(method, params);
-  const bool for_every_job = method == "notify.status";
-  std::optional<long long> job;
-  if (auto given = params.find("job"); given != params.end() && given->is_number_integer()) {
-    job = given->get<long long>();
-  }
+  const auto job = EventSubscription::job_of(params);
   std::vector<Impl::ConnectionPtr> targets;
-  for (auto& [id, connection] : impl_->connections) {
-    if (!connection->subscribed) continue;
-    if (!for_every_job && connection->job_filter && connection->job_filter != job) continue;
-    targets.push_back(connection);
-  }
+  for (auto& [id, connection] : impl_->connections)
+    if (connection->events.wants(method, job)) targets.push_back(connection);
   // send() may drop a client (erasing it from the map), so iterate over a copy.
   for (auto& connection : targets) impl_->send(connection, line);
 }
@@ -393,7 +375,7 @@ std::size_t ControlServer::client_count() const {
 
 std::size_t ControlServer::subscriber_count() const {
   std::size_t count = 0;
-  for (auto& [id, connection] : impl_->connections) count += connection->subscribed ? 1 : 0;
+  for (auto& [id, connection] : impl_->connections) count += connection->events.active() ? 1 : 0;
   return count;
 }
 

@@ -10,6 +10,7 @@
 
 #include "core/excerpt.hpp"
 #include "daemon/http_server_state.hpp"
+#include "daemon/job_journal.hpp"
 #include "daemon/octoprint_api.hpp"
 #include "daemon/rpc_error.hpp"
 #include "daemon/web_assets.hpp"
@@ -185,9 +186,8 @@ Reply job_file(detail::HttpServerState& server, const Request& request, const We
   if (!listed || file.empty())
     return error_response(http::status::not_found,
                           fmt::format("job {} has no file '{}'", id, excerpt(file)), version, keep);
-  char number[32];
-  std::snprintf(number, sizeof number, "%06lld", job["id"].get<long long>());
-  const auto on_disk = server.options.state_dir / "jobs" / number / file;
+  const auto on_disk =
+      JobJournal::dir_of(server.options.state_dir / "jobs", job["id"].get<long long>()) / file;
   FileResponse response{http::status::ok, version};
   beast::error_code error;
   response.body().open(on_disk.c_str(), beast::file_mode::scan, error);

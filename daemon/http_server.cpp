@@ -9,6 +9,7 @@
 
 #include "core/input_error.hpp"
 #include "daemon/api_key_store.hpp"
+#include "daemon/event_subscription.hpp"
 #include "daemon/http_server_state.hpp"
 #include "daemon/rpc_line.hpp"
 #include "daemon/websocket_client.hpp"
@@ -322,9 +323,7 @@ std::vector<std::string> HttpServer::endpoints() const {
 void HttpServer::notify(const std::string& method, const nlohmann::json& params) {
   if (impl_->websockets.empty()) return;
   const std::string line = rpc_notification_line(method, params);
-  std::optional<long long> job;
-  if (auto given = params.find("job"); given != params.end() && given->is_number_integer())
-    job = given->get<long long>();
+  const auto job = EventSubscription::job_of(params);
   // notify() may close a client that is too far behind: iterate over the live ones first.
   std::vector<std::shared_ptr<WebSocketClient>> live;
   for (auto& weak : impl_->websockets)

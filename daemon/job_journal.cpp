@@ -217,7 +217,7 @@ std::pair<fs::path, int> make_job_dir(
     for (auto level = missing.rbegin(); level != missing.rend(); ++level)
       sync_dir(level->parent_path());
   }
-  const fs::path dir = jobs_dir / fmt::format("{:06}", id);
+  const fs::path dir = JobJournal::dir_of(jobs_dir, id);
   make_dir(dir);
   try {
     make_dir(dir / "input");
@@ -289,6 +289,10 @@ JobJournal JobJournal::create_from_content(const fs::path& jobs_dir, long long i
   JobJournal journal(dir, id);
   journal.events_fd_ = fd;
   return journal;
+}
+
+fs::path JobJournal::dir_of(const fs::path& jobs_dir, long long id) {
+  return jobs_dir / fmt::format("{:06}", id);
 }
 
 JobJournal JobJournal::open(const fs::path& job_dir, std::string* warning) {

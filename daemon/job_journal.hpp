@@ -50,6 +50,9 @@ class JobJournal {
   // Creates <jobs_dir>/<id as %06d>/ and input/, copies `input` (or writes `content`) to
   // input/<file_name> (as open_input checks it, the bytes it had when opened), fsyncs the files and
   // directories. Throws std::runtime_error naming the path.
+  // <jobs_dir>/<id, 6 digits>: where job `id` lives.
+  static std::filesystem::path dir_of(const std::filesystem::path& jobs_dir, long long id);
+
   static JobJournal create(const std::filesystem::path& jobs_dir, long long id,
                            const std::string& file_name, const std::filesystem::path& input);
   static JobJournal create_from_content(const std::filesystem::path& jobs_dir, long long id,

@@ -2,8 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <climits>
-
 #include "daemon/rpc_error.hpp"
 
 namespace zipfab::daemon {
@@ -54,25 +52,14 @@ void WebSocketClient::on_message() {
   buffer_.consume(buffer_.size());
   auto reply = answer_rpc_line(text, peer_, id_, [&](const RpcCall& call) -> nlohmann::json {
     if (call.method != "events.subscribe") return server_->options.dispatch(call);
-    std::optional<long long> job;
-    if (auto given = call.params.find("job"); given != call.params.end() && !given->is_null()) {
-      if (!given->is_number_integer() ||
-          (given->is_number_unsigned() &&
-           given->get<std::uint64_t>() > static_cast<std::uint64_t>(LLONG_MAX)))
-        throw RpcError(rpc_code::invalid_params, "job must be an integer job id");
-      job = given->get<long long>();
-    }
-    subscribed_ = true;
-    job_filter_ = job;
-    return {{"subscribed", true}};
+    return events_.subscribe(call.params);
   });
   if (reply && !closed_) send(std::move(*reply));
 }
 
 void WebSocketClient::notify(const std::string& method, const std::string& line,
                              std::optional<long long> job) {
-  if (!subscribed_ || closed_) return;
-  if (method != "notify.status" && job_filter_ && job_filter_ != job) return;
+  if (closed_ || !events_.wants(method, job)) return;
   send(line);
 }
 

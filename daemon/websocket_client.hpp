@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/event_subscription.hpp"
 #include "daemon/http_server_state.hpp"
 
 namespace zipfab::daemon {
@@ -41,8 +42,7 @@ class WebSocketClient : public std::enable_shared_from_this<WebSocketClient> {
   std::size_t queued_bytes_ = 0;
   bool writing_ = false;
   bool closed_ = false;
-  bool subscribed_ = false;
-  std::optional<long long> job_filter_;
+  EventSubscription events_;
 };
 
 }  // namespace zipfab::daemon

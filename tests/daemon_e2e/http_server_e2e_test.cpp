@@ -12,6 +12,8 @@
 #include <boost/beast/http.hpp>
 
 #include "tests/daemon_e2e/daemon_fixture.hpp"
+#include "tests/daemon_e2e/web_client.hpp"
+#include "tests/daemon_e2e/web_support.hpp"
 
 namespace zipfab::test {
 namespace {
@@ -24,19 +26,12 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-// The daemon's first web address, as daemon.info gives it: {host, port}.
-std::pair<std::string, std::string> http_address(const DaemonFixture& daemon) {
-  const std::string at = daemon.call("daemon.info")["http"].at(0).get<std::string>();
-  const auto colon = at.rfind(':');
-  return {at.substr(0, colon), at.substr(colon + 1)};
-}
-
 struct Client {
   asio::io_context io;
   tcp::socket socket{io};
 
   explicit Client(const DaemonFixture& daemon) {
-    const auto [host, port] = http_address(daemon);
+    const auto [host, port] = split_address(web_address(daemon));
     asio::connect(socket, tcp::resolver(io).resolve(host, port));
   }
   http::response<http::string_body> get(const std::string& target, const std::string& key = {},
@@ -63,16 +58,10 @@ struct Client {
   }
 };
 
-std::string make_key(const DaemonFixture& daemon, const std::string& name) {
-  const auto made = run_zipfab("api-key create " + name + " --config " + daemon.config().string());
-  EXPECT_EQ(made.exit_code, 0) << made.err;
-  return made.out.substr(0, made.out.find('\n'));
-}
-
 TEST(HttpServer, VersionAnswersTheSlicersConnectionTestOnlyWithAKey) {
   DaemonFixture daemon("http-version");
   daemon.append_config("http:\n  listen: 127.0.0.1:0\n");
-  const std::string key = make_key(daemon, "prusaslicer");
+  const std::string key = make_web_key(daemon, "prusaslicer");
   daemon.start();
   Client client(daemon);
   const auto ok = client.get("/api/version", key);
@@ -140,7 +129,7 @@ TEST(HttpServer, BeyondLoopbackOnlyOnceAKeyExists) {
   }
   DaemonFixture keyed("http-public-key");
   keyed.append_config("http:\n  listen: 0.0.0.0:0\n");
-  make_key(keyed, "phone");
+  make_web_key(keyed, "phone");
   keyed.start();
   EXPECT_THAT(keyed.call("daemon.info")["http"].at(0).get<std::string>(), StartsWith("0.0.0.0:"));
 }
